@@ -1,0 +1,24 @@
+# The on-board computer of the real robot: motor bridge on CAN, drivetrain, feedforward
+# and feedback. Teleop and planar control run on the base station (base_station.yaml);
+# both hosts share one LAN with ttl=1.
+name: robot
+lcm_url: udpm://239.255.76.67:7667?ttl=1
+record: true
+nodes:
+  - name: motor_bridge
+    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml
+    host: robot
+    restart: always
+    stop_timeout_s: 2
+  - name: drivetrain
+    command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel OCC_WHEEL_FB
+    host: robot
+    restart: always
+  - name: feedforward
+    command: occ_feedforward --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedforward.yaml --input OCC_WHEEL_PLAN --output OCC_WHEEL_FF
+    host: robot
+    restart: always
+  - name: feedback
+    command: occ_feedback --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedback.yaml --input OCC_WHEEL_FF --output OCC_WHEEL_FB
+    host: robot
+    restart: always

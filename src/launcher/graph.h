@@ -1,0 +1,42 @@
+// Process graph files (config/graphs/*.yaml): which nodes to start, on which host,
+// in which order, and how to supervise them. Loaded once, validated by ConfigReader.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace occ::launch {
+
+enum class Restart { kNever, kAlways, kOnFailure };
+
+struct NodeSpec {
+  std::string name;  // unique in the graph; also its health_t.node name
+  std::vector<std::string>
+      command;                 // argv; argv[0] relative to the build's bin/ unless it has a '/'
+  std::string host = "local";  // which machine runs it (--host selects)
+  Restart restart = Restart::kNever;
+  double ready_timeout_s = 10.0;  // next node starts when this one reports ready
+  bool wait_ready = true;         // false: do not wait for a health message (e.g. tools)
+  double stop_timeout_s = 7.0;    // SIGTERM, then SIGKILL after this long (as procman)
+  bool simulator = false;         // a simulator: the graph must run isolated
+  bool ends_graph = false;        // the graph stops when this node exits cleanly
+};
+
+struct Graph {
+  std::string file;
+  std::string name;
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  bool record = true;  // lcm-logger records every channel into the run folder
+  std::vector<NodeSpec> nodes;
+  bool HasSimulator() const;
+};
+
+// Throws ConfigError naming the file, key and value.
+Graph LoadGraph(const std::string& path);
+Graph ParseGraph(const std::string& yaml, const std::string& origin);
+
+// Replaces ${RUN_DIR}, ${REPO} and ${BUILD} in every argument.
+std::vector<std::string> Expand(const std::vector<std::string>& argv, const std::string& run_dir,
+                                const std::string& repo, const std::string& build);
+
+}  // namespace occ::launch

@@ -1,0 +1,19 @@
+// Network isolation of simulation graphs (DESIGN.md §4): a graph with a simulator runs
+// in a private network namespace whose only interface is lo, so that its LCM traffic
+// can never reach a real robot.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace occ::launch {
+
+// True if this process sees no network interface other than lo.
+bool InPrivateNetwork();
+
+// Re-executes `argv` inside a new network namespace with lo up and multicast routed on
+// it: as root with unshare -n, otherwise through an unprivileged user namespace
+// (unshare -rn) where the kernel allows it. Returns only on failure, with the reason.
+std::string ReexecIsolated(const std::vector<std::string>& argv);
+
+}  // namespace occ::launch

@@ -1,0 +1,322 @@
+#include "launcher/supervisor.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "common/node.h"
+
+namespace occ::launch {
+namespace {
+
+constexpr int64_t kPollUs = 20000;  // main loop period: restarts land well within 500 ms
+
+// Forks and execs argv with stdout/stderr to `log_path`, in its own process group.
+pid_t ForkExec(const std::vector<std::string>& argv, const std::string& log_path,
+               const std::string& lcm_url) {
+  const int log_fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log_fd < 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    dup2(log_fd, STDOUT_FILENO);
+    dup2(log_fd, STDERR_FILENO);
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    setenv("LCM_DEFAULT_URL", lcm_url.c_str(), 1);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::fprintf(stderr, "cannot exec %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(log_fd);
+  if (pid > 0) setpgid(pid, pid);
+  return pid;
+}
+
+int64_t ProcCpuTicks(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return -1;
+  const size_t close_paren = line.rfind(')');
+  if (close_paren == std::string::npos) return -1;
+  std::istringstream rest(line.substr(close_paren + 2));
+  std::string field;
+  int64_t utime = 0, stime = 0;
+  // Fields after "(comm)": state is field 3; utime, stime are fields 14 and 15.
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::stoll(field);
+    if (i == 15) stime = std::stoll(field);
+  }
+  return utime + stime;
+}
+
+int DecodeStatus(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 255;
+}
+
+}  // namespace
+
+const char* ToString(NodeState s) {
+  switch (s) {
+    case NodeState::kWaiting:
+      return "waiting";
+    case NodeState::kStarting:
+      return "starting";
+    case NodeState::kReady:
+      return "ready";
+    case NodeState::kStopping:
+      return "stopping";
+    case NodeState::kExited:
+      return "exited";
+    case NodeState::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+Supervisor::Supervisor(const Graph& graph, SupervisorOptions options)
+    : graph_(graph),
+      options_(std::move(options)),
+      lcm_(options_.lcm_url),
+      start_us_(MonotonicUs()) {
+  for (const auto& spec : graph_.nodes) {
+    if (!options_.host.empty() && spec.host != options_.host) continue;
+    NodeRuntime n;
+    n.spec = spec;
+    nodes_.push_back(n);
+  }
+  Subscribe<occ::health_t>(lcm_, channel::kHealth, 100,
+                           [this](const occ::health_t& h) { OnHealth(h); });
+}
+
+Supervisor::~Supervisor() {
+  for (auto& n : nodes_) {
+    if (n.pid > 0) kill(-n.pid, SIGKILL);
+  }
+  if (recorder_pid_ > 0) kill(-recorder_pid_, SIGKILL);
+}
+
+void Supervisor::Event(const std::string& line) {
+  std::fprintf(options_.out, "[launch %8.3f s] %s\n", (MonotonicUs() - start_us_) / 1e6,
+               line.c_str());
+  std::fflush(options_.out);
+}
+
+void Supervisor::StartRecorder() {
+  if (options_.logger.empty() || !graph_.record) return;
+  const std::string log = options_.run_dir + "/run.lcmlog";
+  recorder_pid_ = ForkExec({options_.logger, "-q", "-f", "--lcm-url=" + options_.lcm_url, log},
+                           options_.run_dir + "/lcm-logger.log", options_.lcm_url);
+  Event(recorder_pid_ > 0 ? "recording every channel to " + log : "cannot start lcm-logger");
+}
+
+bool Supervisor::Spawn(NodeRuntime* n) {
+  std::vector<std::string> argv =
+      Expand(n->spec.command, options_.run_dir, options_.repo_dir, options_.bin_dir + "/..");
+  if (argv[0].find('/') == std::string::npos) argv[0] = options_.bin_dir + "/" + argv[0];
+  if (access(argv[0].c_str(), X_OK) != 0) {
+    Event(n->spec.name + ": cannot execute " + argv[0]);
+    return false;
+  }
+  n->pid = ForkExec(argv, options_.run_dir + "/" + n->spec.name + ".log", options_.lcm_url);
+  if (n->pid < 0) return false;
+  n->state = n->spec.wait_ready ? NodeState::kStarting : NodeState::kReady;
+  n->started_us = MonotonicUs();
+  n->last_health_us = -1;
+  n->cpu_ticks = 0;
+  n->cpu_sample_us = n->started_us;
+  Event(n->spec.name + ": started pid " + std::to_string(n->pid) + " (" + argv[0] + ")");
+  return true;
+}
+
+void Supervisor::OnHealth(const occ::health_t& h) {
+  for (auto& n : nodes_) {
+    if (n.spec.name != h.node || n.pid < 0) continue;
+    n.last_health_us = MonotonicUs();
+    if (h.ready && n.state == NodeState::kStarting) {
+      n.state = NodeState::kReady;
+      const double s = (n.last_health_us - n.started_us) / 1e6;
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.2f", s);
+      Event(n.spec.name + ": ready after " + buf + " s");
+    }
+  }
+}
+
+void Supervisor::StartNextIfReady() {
+  if (stopping_ || next_to_start_ >= nodes_.size()) return;
+  if (next_to_start_ > 0) {
+    NodeRuntime& prev = nodes_[next_to_start_ - 1];
+    if (prev.state == NodeState::kStarting) {
+      if (MonotonicUs() - prev.started_us > prev.spec.ready_timeout_s * 1e6) {
+        BeginStop(prev.spec.name + " did not report ready within " +
+                      std::to_string(prev.spec.ready_timeout_s) + " s",
+                  1);
+      }
+      return;
+    }
+  }
+  NodeRuntime& next = nodes_[next_to_start_++];
+  if (!Spawn(&next)) {
+    next.state = NodeState::kFailed;
+    BeginStop("could not start " + next.spec.name, 1);
+  }
+}
+
+void Supervisor::OnExit(NodeRuntime* n, int status) {
+  n->last_exit = DecodeStatus(status);
+  n->pid = -1;
+  const std::string what = n->spec.name + ": exited with status " + std::to_string(n->last_exit);
+  if (stopping_) {
+    n->state = n->last_exit == 0 || n->state == NodeState::kStopping ? NodeState::kExited
+                                                                     : NodeState::kFailed;
+    Event(what);
+    return;
+  }
+  const bool clean = n->last_exit == 0;
+  const bool restart =
+      n->spec.restart == Restart::kAlways || (n->spec.restart == Restart::kOnFailure && !clean);
+  if (restart) {
+    ++n->restarts;
+    Event(what + ", restarting (restart " + std::to_string(n->restarts) + ")");
+    if (!Spawn(n)) BeginStop("could not restart " + n->spec.name, 1);
+    // A restarted node does not hold up the start order again.
+    if (n->state == NodeState::kStarting) n->state = NodeState::kReady;
+    return;
+  }
+  n->state = clean ? NodeState::kExited : NodeState::kFailed;
+  Event(what);
+  if (n->spec.ends_graph && clean) {
+    BeginStop(n->spec.name + " finished", 0);
+  } else {
+    BeginStop(n->spec.name + (clean ? " ended" : " failed") + " and has restart: never", 1);
+  }
+}
+
+void Supervisor::Reap() {
+  int status = 0;
+  pid_t pid;
+  while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+    if (pid == recorder_pid_) {
+      recorder_pid_ = -1;
+      if (!stopping_)
+        Event("lcm-logger exited with status " + std::to_string(DecodeStatus(status)));
+      continue;
+    }
+    for (auto& n : nodes_) {
+      if (n.pid == pid) OnExit(&n, status);
+    }
+  }
+}
+
+void Supervisor::BeginStop(const std::string& why, int exit_code) {
+  if (stopping_) return;
+  stopping_ = true;
+  exit_code_ = exit_code;
+  Event("stopping graph: " + why);
+}
+
+bool Supervisor::StopStep() {
+  // Stop in reverse start order: each node gets SIGTERM once the nodes started
+  // after it have exited, and SIGKILL after its stop timeout.
+  const int64_t now = MonotonicUs();
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+    NodeRuntime& n = *it;
+    if (n.pid < 0) continue;
+    if (n.stop_sent_us < 0) {
+      kill(-n.pid, SIGTERM);
+      n.stop_sent_us = now;
+      n.state = NodeState::kStopping;
+    } else if (now - n.stop_sent_us > n.spec.stop_timeout_s * 1e6) {
+      Event(n.spec.name + ": no exit " + std::to_string(n.spec.stop_timeout_s) +
+            " s after SIGTERM, sending SIGKILL");
+      kill(-n.pid, SIGKILL);
+      n.stop_sent_us = now + 3600 * 1000000LL;  // once
+      n.last_exit = 128 + SIGKILL;
+    }
+    return false;
+  }
+  if (recorder_pid_ > 0) {
+    kill(-recorder_pid_, SIGINT);  // lcm-logger flushes and closes the log on SIGINT
+    return false;
+  }
+  return true;
+}
+
+void Supervisor::SampleCpu() {
+  const int64_t now = MonotonicUs();
+  const double hz = static_cast<double>(sysconf(_SC_CLK_TCK));
+  for (auto& n : nodes_) {
+    if (n.pid < 0) continue;
+    const int64_t ticks = ProcCpuTicks(n.pid);
+    if (ticks < 0) continue;
+    const double dt = (now - n.cpu_sample_us) / 1e6;
+    if (dt > 0) n.cpu_percent = 100.0 * (ticks - n.cpu_ticks) / hz / dt;
+    n.cpu_ticks = ticks;
+    n.cpu_sample_us = now;
+  }
+}
+
+void Supervisor::PrintStatus() {
+  SampleCpu();
+  const int64_t now = MonotonicUs();
+  std::fprintf(options_.out, "%-16s %-10s %-9s %7s %8s %6s %9s\n", "node", "host", "state", "pid",
+               "restarts", "cpu%", "health");
+  for (const auto& n : nodes_) {
+    char age[32] = "-";
+    if (n.last_health_us >= 0)
+      std::snprintf(age, sizeof(age), "%.1fs", (now - n.last_health_us) / 1e6);
+    std::fprintf(options_.out, "%-16s %-10s %-9s %7d %8d %6.1f %9s\n", n.spec.name.c_str(),
+                 n.spec.host.c_str(), ToString(n.state), static_cast<int>(n.pid), n.restarts,
+                 n.cpu_percent, age);
+  }
+  std::fflush(options_.out);
+}
+
+void Supervisor::Poll() {
+  pollfd pfd{lcm_.getFileno(), POLLIN, 0};
+  if (poll(&pfd, 1, static_cast<int>(kPollUs / 1000)) > 0) {
+    while (lcm_.handleTimeout(0) > 0) {
+    }
+  }
+  Reap();
+  StartNextIfReady();
+  const int64_t now = MonotonicUs();
+  if (options_.status_period_s > 0 && now - last_status_us_ > options_.status_period_s * 1e6) {
+    PrintStatus();
+    last_status_us_ = now;
+  }
+}
+
+int Supervisor::Run(const std::atomic<bool>& stop) {
+  if (nodes_.empty()) {
+    Event("no nodes for host '" + options_.host + "' in " + graph_.file);
+    return 1;
+  }
+  StartRecorder();
+  while (true) {
+    if (stop.load()) BeginStop("signal", exit_code_);
+    Poll();
+    if (stopping_ && StopStep()) break;
+  }
+  for (const auto& n : nodes_) {
+    if (n.state == NodeState::kFailed && exit_code_ == 0) exit_code_ = 1;
+    if (n.last_exit != 0 && n.last_exit != 128 + SIGTERM && exit_code_ == 0) exit_code_ = 1;
+  }
+  if (options_.status_period_s > 0) PrintStatus();
+  Event(exit_code_ == 0 ? "graph ended cleanly" : "graph ended with failures");
+  return exit_code_;
+}
+
+}  // namespace occ::launch

@@ -1,0 +1,19 @@
+occ_test(launcher_graph_test SOURCES graph_test.cc DEPS occ_launcher)
+occ_executable(occ_test_node SOURCES test_node.cc DEPS occ_common CLI11::CLI11)
+
+# Process supervision: ordered start, respawn, stop policies, SIGKILL, isolation refusal.
+add_test(NAME launcher_supervision
+         COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/supervision_test.sh
+                 $<TARGET_FILE:occ_launch> ${CMAKE_CURRENT_SOURCE_DIR}/graphs)
+set_tests_properties(launcher_supervision PROPERTIES LABELS integration TIMEOUT 120
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME launcher_refuses_shared_network_for_simulator
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolation_refusal_test.sh
+                 $<TARGET_FILE:occ_launch> ${CMAKE_CURRENT_SOURCE_DIR}/graphs)
+set_tests_properties(launcher_refuses_shared_network_for_simulator PROPERTIES LABELS integration
+                     TIMEOUT 30 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME launcher_systemd_units_verify
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_test.sh $<TARGET_FILE:occ_launch>
+                 ${PROJECT_SOURCE_DIR}/config/graphs)
+set_tests_properties(launcher_systemd_units_verify PROPERTIES LABELS integration TIMEOUT 60
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,51 @@
+#include "launcher/graph.h"
+
+#include <gtest/gtest.h>
+
+#include "common/config.h"
+
+namespace occ::launch {
+namespace {
+
+TEST(Graph, ParsesNodesInStartOrderWithDefaults) {
+  const Graph g = ParseGraph(
+      "name: g\nnodes:\n"
+      "  - {name: sim, command: occ_sim --track t.yaml, simulator: true}\n"
+      "  - {name: dt, command: occ_drivetrain, restart: always, host: robot}\n",
+      "g.yaml");
+  ASSERT_EQ(g.nodes.size(), 2u);
+  EXPECT_EQ(g.nodes[0].command, (std::vector<std::string>{"occ_sim", "--track", "t.yaml"}));
+  EXPECT_TRUE(g.HasSimulator());
+  EXPECT_EQ(g.nodes[1].restart, Restart::kAlways);
+  EXPECT_EQ(g.nodes[1].host, "robot");
+  EXPECT_DOUBLE_EQ(g.nodes[1].stop_timeout_s, 7.0);  // procman's default
+  EXPECT_EQ(g.lcm_url, "udpm://239.255.76.67:7667?ttl=0");
+}
+
+TEST(Graph, RejectsUnknownKeysBadPoliciesAndDuplicateNames) {
+  EXPECT_THROW(ParseGraph("name: g\nnodes:\n  - {name: a, command: x, restrat: always}\n", "g"),
+               ConfigError);
+  EXPECT_THROW(ParseGraph("name: g\nnodes:\n  - {name: a, command: x, restart: sometimes}\n", "g"),
+               ConfigError);
+  try {
+    ParseGraph("name: g\nnodes:\n  - {name: a, command: x}\n  - {name: a, command: y}\n", "g.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "g.yaml: nodes[1].name: value 'a' is used twice");
+  }
+}
+
+TEST(Graph, ExpandsRunDirRepoAndBuild) {
+  EXPECT_EQ(Expand({"x", "${RUN_DIR}/a.log", "${REPO}/config/${BUILD}"}, "/r", "/src", "/b"),
+            (std::vector<std::string>{"x", "/r/a.log", "/src/config//b"}));
+}
+
+TEST(Graph, ShippedGraphsLoad) {
+  for (const char* f :
+       {"config/graphs/sim.yaml", "config/graphs/robot.yaml", "config/graphs/base_station.yaml"}) {
+    EXPECT_NO_THROW(LoadGraph(f)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace occ::launch

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Runs inside a private network namespace (test/netns_run.sh). Checks the launcher's
+# supervision against small graphs of occ_test_node processes.
+set -uo pipefail
+launch=$1 graphs=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+t_of() { grep -m1 "$2" "$1" | sed -E 's/^\[launch +([0-9.]+) s\].*/\1/'; }
+
+# 1. Health-gated order: 'second' starts only after 'first' reports ready (0.4 s);
+#    the graph ends cleanly when 'finisher' exits 0; the recording exists.
+"$launch" "$graphs/ordered.yaml" --run-dir "$tmp/ordered" > "$tmp/ordered.out" 2>&1
+rc=$?
+check "ordered graph exits 0" "[ $rc -eq 0 ]"
+ready=$(t_of "$tmp/ordered.out" "first: ready")
+second=$(t_of "$tmp/ordered.out" "second: started")
+check "second starts after first is ready ($ready s <= $second s)" \
+  "awk 'BEGIN{exit !($ready >= 0.35 && $second >= $ready)}'"
+check "per-node log files" "[ -f $tmp/ordered/first.log ] && [ -f $tmp/ordered/finisher.log ]"
+check "lcm-logger recorded health messages" "[ -s $tmp/ordered/run.lcmlog ]"
+
+# 2. restart: always -> the crashed node is back within 500 ms.
+"$launch" "$graphs/respawn.yaml" --run-dir "$tmp/respawn" > "$tmp/respawn.out" 2>&1
+rc=$?
+check "respawn graph exits 0" "[ $rc -eq 0 ]"
+crash=$(t_of "$tmp/respawn.out" "crasher: exited with status 134, restarting")
+back=$(grep "crasher: started" "$tmp/respawn.out" | sed -n 2p | sed -E 's/^\[launch +([0-9.]+) s\].*/\1/')
+check "crashed node restarted within 500 ms (exit $crash s, back $back s)" \
+  "[ -n '$back' ] && awk 'BEGIN{exit !($back - $crash < 0.5)}'"
+
+# 3. restart: never -> the graph stops, and the exit code says a node failed.
+"$launch" "$graphs/never.yaml" --run-dir "$tmp/never" > "$tmp/never.out" 2>&1
+rc=$?
+check "restart: never crash stops the graph with exit 1 (got $rc)" "[ $rc -eq 1 ]"
+check "the steady node was stopped" "grep -q 'steady: exited' $tmp/never.out"
+
+# 4. A node that ignores SIGTERM is killed after its stop timeout.
+"$launch" "$graphs/sigkill.yaml" --run-dir "$tmp/sigkill" > "$tmp/sigkill.out" 2>&1
+rc=$?
+check "SIGKILL after stop timeout" "grep -q 'stubborn: no exit .* sending SIGKILL' $tmp/sigkill.out"
+check "a SIGKILLed node makes the exit code non-zero (got $rc)" "[ $rc -ne 0 ]"
+
+if [ $fail -ne 0 ]; then
+  for f in "$tmp"/*.out; do echo "== $f"; cat "$f"; done
+fi
+exit $fail
