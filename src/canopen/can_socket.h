@@ -1,0 +1,51 @@
+// RAII SocketCAN raw socket (linux/can/raw.h) bound to one interface, and the
+// libsocketcan calls that configure and supervise the interface.
+//
+// CanSocket owns its descriptor from the first line of its constructor: a failing
+// setsockopt or bind closes it. The socket is non-blocking; a full transmit queue
+// (ENOBUFS, EAGAIN) is reported as SendResult::kQueueFull, never waited on. Error
+// frames (CAN_ERR_FLAG) are received with CanFrame::error set. SO_RCVBUF is enlarged
+// because a 1000-frame burst overruns the default buffer (DESIGN.md §5).
+//
+// With `virtual_bus` (vcan) the libsocketcan state/counter/restart calls are skipped:
+// vcan has no link data for them.
+#pragma once
+
+#include <string>
+
+#include "canopen/transport.h"
+
+namespace occ::canopen {
+
+struct CanSocketOptions {
+  std::string interface = "can0";
+  bool virtual_bus = false;
+  int receive_buffer_bytes = 1 << 20;
+  bool receive_error_frames = true;
+};
+
+class CanSocket : public FrameTransport {
+ public:
+  // Throws std::system_error naming the step that failed (start-up only).
+  explicit CanSocket(const CanSocketOptions& options);
+  ~CanSocket() override;
+  CanSocket(const CanSocket&) = delete;
+  CanSocket& operator=(const CanSocket&) = delete;
+
+  SendResult Send(const CanFrame& f) override;
+  std::optional<CanFrame> Receive() override;
+  int fd() const override { return fd_; }
+  BusStatus ReadStatus() override;
+  bool RestartBus() override;
+  const std::string& interface() const { return options_.interface; }
+
+ private:
+  CanSocketOptions options_;
+  int fd_ = -1;
+};
+
+// Sets bitrate and restart-ms (interface stopped, configured, started again) with
+// libsocketcan. Throws std::runtime_error naming the call that failed. Not for vcan.
+void ConfigureCanInterface(const std::string& interface, uint32_t bitrate, uint32_t restart_ms);
+
+}  // namespace occ::canopen

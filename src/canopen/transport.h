@@ -1,0 +1,42 @@
+// The frame transport every CANopen user talks through: SocketCAN (CanSocket) on a
+// robot or in the VM tests, MemoryBus endpoints in unit tests. Non-blocking both ways.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "canopen/frame.h"
+
+namespace occ::canopen {
+
+enum class SendResult {
+  kOk,
+  kQueueFull,  // transmit queue full (ENOBUFS/EAGAIN): frame dropped, try next cycle
+  kError,      // interface down or other failure
+};
+
+// Controller state as reported by the interface (linux/can/netlink.h CAN_STATE_*).
+enum class BusState { kErrorActive, kErrorWarning, kErrorPassive, kBusOff, kStopped, kUnknown };
+const char* ToString(BusState s);
+
+struct BusStatus {
+  BusState state = BusState::kUnknown;
+  int tx_errors = -1;  // -1 where the interface cannot tell (vcan)
+  int rx_errors = -1;
+};
+
+class FrameTransport {
+ public:
+  virtual ~FrameTransport() = default;
+  virtual SendResult Send(const CanFrame& f) = 0;
+  // The next received frame, or nullopt if none is waiting (never blocks).
+  virtual std::optional<CanFrame> Receive() = 0;
+  // Descriptor to poll for readability; -1 if there is none.
+  virtual int fd() const { return -1; }
+  virtual BusStatus ReadStatus() { return {}; }
+  // Restarts a controller in bus-off; false where not supported or failed.
+  virtual bool RestartBus() { return false; }
+};
+
+}  // namespace occ::canopen

@@ -1,0 +1,3 @@
+occ_test(canopen_test
+  SOURCES codec_test.cc sdo_pdo_test.cc cia402_heartbeat_test.cc can_socket_test.cc
+  DEPS occ_canopen)
