@@ -1,0 +1,155 @@
+#include "feedback/feedback_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace occ::feedback {
+namespace {
+
+constexpr int kFront[2] = {0, 1};  // per side: left = FL, right = FR
+constexpr int kRear[2] = {3, 2};   //           left = RL, right = RR
+
+bool AllFinite(const std::array<double, 4>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+double Deadband(double e, double margin) {
+  if (e > margin) return e - margin;
+  if (e < -margin) return e + margin;
+  return 0.0;
+}
+
+}  // namespace
+
+FeedbackController::FeedbackController(const Config& config) : config_(config) {}
+
+void FeedbackController::Reset() {
+  have_state_ = false;
+  integral_ = {};
+  ratio_ = {};
+  previous_state_utime_ = -1;
+  previous_step_utime_ = -1;
+}
+
+bool FeedbackController::OnWheelState(const WheelState& state) {
+  if (!AllFinite(state.torque_nm) || !AllFinite(state.speed_m_s)) return false;
+  FilterTorques(state);
+  last_state_ = state;
+  have_state_ = true;
+  return true;
+}
+
+void FeedbackController::FilterTorques(const WheelState& state) {
+  // Torque from current includes the torque that accelerates the rotor (J_m N² at the
+  // wheel); remove it, then low-pass: otherwise the loop reads its own corrections
+  // back as torque and oscillates at half the loop rate (DESIGN.md §6).
+  const double dt_s =
+      previous_state_utime_ < 0 ? 0.0 : (state.utime - previous_state_utime_) * 1e-6;
+  const bool first = previous_state_utime_ < 0 || dt_s <= 0.0 || dt_s > 1.0;
+  const double alpha = first ? 1.0 : 1.0 - std::exp(-2.0 * M_PI * config_.filter_hz * dt_s);
+  for (int i = 0; i < 4; ++i) {
+    double accel_torque = 0.0;
+    if (!first) {
+      const double wheel_accel = (state.speed_m_s[i] - previous_speed_m_s_[i]) /
+                                 config_.wheel_radius_m / dt_s;  // [rad/s²]
+      accel_torque = config_.rotor_inertia_wheel_kg_m2 * wheel_accel;
+    }
+    const double compensated = state.torque_nm[i] - accel_torque;
+    filtered_torque_nm_[i] += alpha * (compensated - filtered_torque_nm_[i]);
+    previous_speed_m_s_[i] = state.speed_m_s[i];
+  }
+  previous_state_utime_ = state.utime;
+}
+
+Speeds FeedbackController::Step(const Speeds& in, Status* status) {
+  *status = Status{};
+  const double dt_s = previous_step_utime_ < 0
+                          ? 0.0
+                          : std::clamp((in.utime - previous_step_utime_) * 1e-6, 0.0, 0.1);
+  previous_step_utime_ = in.utime;
+  if (!have_state_ || in.utime - last_state_.utime > config_.stale_timeout_s * 1e6) {
+    status->reason = "stale";
+    integral_ = {};
+    ratio_ = {};
+    return in;
+  }
+  if (!AllFinite(in.speed_m_s)) {
+    status->reason = "non-finite";
+    return in;
+  }
+  for (bool v : last_state_.valid) {
+    if (!v) {
+      status->reason = "invalid wheel";
+      return in;
+    }
+  }
+  if (!in.enable) {
+    status->reason = "disabled";
+    integral_ = {};
+    ratio_ = {};
+    return in;
+  }
+  return config_.mode == Mode::kThesis ? StepThesis(in, status) : StepDefault(in, dt_s, status);
+}
+
+Speeds FeedbackController::StepThesis(const Speeds& in, Status* status) const {
+  // App. C.2 with wheel-side torques (positive = forward): front sum minus rear sum.
+  const auto& t = last_state_.torque_nm;
+  const double dtorque = (t[0] + t[1]) - (t[2] + t[3]);
+  Speeds out = in;
+  status->torque_diff_nm = dtorque;
+  status->leader = 0;
+  if (std::abs(dtorque) > config_.thesis_margin_nm) {
+    const double dv = config_.thesis_delta_vel_m_s_per_nm * dtorque;
+    out.speed_m_s[2] += dv;
+    out.speed_m_s[3] += dv;
+    status->active = true;
+    status->correction_m_s = dv;
+  }
+  return out;
+}
+
+Speeds FeedbackController::StepDefault(const Speeds& in, double dt_s, Status* status) {
+  Speeds out = in;
+  double diff_sum = 0.0, correction_sum = 0.0;
+  int rear_leads = 0;
+  for (int side = 0; side < 2; ++side) {
+    const int f = kFront[side], r = kRear[side];
+    const double v_plan = 0.5 * (in.speed_m_s[f] + in.speed_m_s[r]);
+    // Torque in the direction of travel: the pair that is commanded too fast for
+    // the geometry does more of the work.
+    const double direction = v_plan >= 0.0 ? 1.0 : -1.0;
+    const double e = (filtered_torque_nm_[f] - filtered_torque_nm_[r]) * direction;
+    diff_sum += e;
+    if (std::abs(v_plan) < config_.min_speed_m_s) {
+      status->reason = "resting";
+      continue;
+    }
+    const double err = Deadband(e, config_.margin_nm);
+    // PI on the ratio d; integrate only while that does not push d further into its limit.
+    const double unclamped =
+        config_.kp_per_nm * err + integral_[side] + config_.ki_per_nm_s * err * dt_s;
+    const bool saturated_same_way =
+        std::abs(unclamped) > config_.max_ratio && (unclamped > 0) == (err > 0);
+    if (!saturated_same_way) integral_[side] += config_.ki_per_nm_s * err * dt_s;
+    integral_[side] = std::clamp(integral_[side], -config_.max_ratio, config_.max_ratio);
+    const double target = std::clamp(config_.kp_per_nm * err + integral_[side], -config_.max_ratio,
+                                     config_.max_ratio);
+    const double max_step = config_.max_ratio_rate_per_s * dt_s;
+    ratio_[side] += std::clamp(target - ratio_[side], -max_step, max_step);
+    // d > 0: the front is too fast for the geometry → the front follows, slowed.
+    const int follower = ratio_[side] > 0.0 ? f : r;
+    const double before = out.speed_m_s[follower];
+    out.speed_m_s[follower] *= 1.0 - std::abs(ratio_[side]);
+    correction_sum += std::abs(out.speed_m_s[follower] - before);
+    if (ratio_[side] > 0.0) ++rear_leads;
+    status->ratio[side] = ratio_[side];
+  }
+  status->torque_diff_nm = 0.5 * diff_sum;
+  status->correction_m_s = -0.5 * correction_sum;
+  status->leader = rear_leads == 2 ? 1 : 0;
+  status->active = ratio_[0] != 0.0 || ratio_[1] != 0.0;
+  return out;
+}
+
+}  // namespace occ::feedback
