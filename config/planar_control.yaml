@@ -1,0 +1,20 @@
+# Planar control (src/planar_control/README.md). Track widths w_front_m / w_rear_m come
+# from config/robot.yaml. SI units.
+
+# Commands beyond these are rejected and counted, not clipped. 0.1 m/s is the simulated
+# motors' no-load rim speed (robot.yaml); a 1 rad/s turn on the spot needs 0.16 m/s at
+# the front wheels, which the drivetrain's speed limit then caps.
+max_linear_speed_m_s: 0.10
+max_angular_speed_rad_s: 1.0
+
+# Ramps of the commanded body speeds. 0.1 m/s^2 reaches the thesis' 20 mm/s in 0.2 s;
+# a smooth start keeps the drivetrain from winding up (DESIGN.md §6).
+linear_accel_m_s2: 0.10
+angular_accel_rad_s2: 1.0
+
+# Ramps to zero when the deadman is released or the command goes stale.
+stop_linear_decel_m_s2: 0.20
+stop_angular_decel_rad_s2: 2.0
+
+# A teleop command older than this (tick clock) is stale: ramp to zero. 0 = off.
+teleop_timeout_s: 0.5

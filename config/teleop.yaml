@@ -1,0 +1,28 @@
+# Teleop (src/teleop/README.md): gamepad, keyboard and mission sources. SI units.
+
+# Commands per second for the gamepad, the keyboard and --clock wall missions. Planar
+# control treats a command older than its teleop_timeout_s (0.5 s) as stale, so this
+# must stay well above 2 Hz. Tick-clock missions publish on every tick instead.
+publish_rate_hz: 20.0
+
+gamepad:
+  device: /dev/input/event0   # overridden by --device
+  # Axis and button names as evdev spells them (see `evtest`). Left stick of an Xbox or
+  # Logitech F310 pad in XInput mode: ABS_Y is negative when pushed forward, ABS_X is
+  # positive to the right, so both scales are negative (forward = +v, left = +omega).
+  linear:
+    axis: ABS_Y
+    scale_m_s: -0.04          # full forward deflection = 40 mm/s (twice the thesis' drive speed)
+    deadzone: 0.1
+  angular:
+    axis: ABS_X
+    scale_rad_s: -0.5         # full left deflection = 0.5 rad/s (front wheels at 80 mm/s)
+    deadzone: 0.1
+  deadman_button: BTN_TL      # left shoulder button: hold to move
+  reconnect_period_s: 1.0     # after an unplug, try to reopen the device this often
+
+keyboard:
+  linear_step_m_s: 0.005
+  angular_step_rad_s: 0.05
+  max_linear_speed_m_s: 0.05
+  max_angular_speed_rad_s: 0.5

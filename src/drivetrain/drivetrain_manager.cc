@@ -1,0 +1,105 @@
+#include "drivetrain/drivetrain_manager.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config.h"
+
+namespace occ::drivetrain {
+namespace {
+
+DrivetrainConfig ReadConfig(const ConfigReader& c) {
+  DrivetrainConfig d;
+  d.limits.max_speed_m_s = c.GetDouble("max_speed_m_s", Range::Closed(1e-3, 1.0));
+  d.limits.max_accel_m_s2 = c.GetDouble("max_accel_m_s2", Range::Closed(1e-3, 100.0));
+  d.limits.max_jerk_m_s3 = c.GetDouble("max_jerk_m_s3", Range::Closed(1e-3, 1e5));
+  d.setpoint_timeout_s = c.GetDouble("setpoint_timeout_s", Range::Closed(1e-3, 1.0));
+  d.status.required =
+      static_cast<uint32_t>(c.GetInt("status_required_bits", d.status.required, 0, 0xFFFFFFFFLL));
+  d.status.fault =
+      static_cast<uint32_t>(c.GetInt("status_fault_bits", d.status.fault, 0, 0xFFFFFFFFLL));
+  d.max_step_s = c.GetDouble("max_step_s", d.max_step_s, Range::Closed(1e-4, 1.0));
+  c.Finish();
+  return d;
+}
+
+bool Finite(const WheelSetpoint& sp) {
+  return std::all_of(sp.speed_m_s.begin(), sp.speed_m_s.end(),
+                     [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+DrivetrainConfig LoadDrivetrainConfig(const std::string& path) {
+  return ReadConfig(ConfigReader::FromFile(path));
+}
+
+DrivetrainConfig ParseDrivetrainConfig(const std::string& yaml, const std::string& origin) {
+  return ReadConfig(ConfigReader::FromString(yaml, origin));
+}
+
+DrivetrainManager::DrivetrainManager(const DrivetrainConfig& config, const DrivetrainModel& model)
+    : config_(config),
+      model_(model),
+      shapers_{SetpointShaper(config.limits), SetpointShaper(config.limits),
+               SetpointShaper(config.limits), SetpointShaper(config.limits)} {}
+
+MotorCommand DrivetrainManager::ZeroCommand(int64_t utime, int64_t seq) const {
+  MotorCommand c;
+  c.utime = utime;
+  c.seq = seq;
+  c.enable = false;
+  return c;
+}
+
+TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
+  TickResult r;
+  r.wheel = MotorToWheel(m, model_, config_.status);
+  r.invalid_wheels =
+      static_cast<int>(std::count(r.wheel.valid.begin(), r.wheel.valid.end(), false));
+  if (first_tick_utime_ < 0) first_tick_utime_ = m.utime;
+  last_tick_utime_ = std::max(last_tick_utime_, m.utime);
+  const int64_t reference = last_setpoint_utime_ >= 0 ? last_setpoint_utime_ : first_tick_utime_;
+  r.setpoint_age_s = 1e-6 * static_cast<double>(m.utime - reference);
+  if (r.setpoint_age_s > config_.setpoint_timeout_s) {
+    if (!holding_) r.event = HoldEvent::kEntered;
+    holding_ = true;
+    for (SetpointShaper& s : shapers_) s.Reset(0.0);
+    r.hold_command = ZeroCommand(m.utime, m.seq);
+  }
+  return r;
+}
+
+SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoint& sp) {
+  SetpointResult r;
+  if (!Finite(sp) || (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_)) return r;
+  if (last_tick_utime_ >= 0 &&
+      1e-6 * static_cast<double>(last_tick_utime_ - sp.utime) > config_.setpoint_timeout_s) {
+    r.stale = true;
+    return r;
+  }
+  const double dt_s = last_setpoint_utime_ < 0
+                          ? 0.0
+                          : std::min(config_.max_step_s,
+                                     1e-6 * static_cast<double>(sp.utime - last_setpoint_utime_));
+  last_setpoint_utime_ = sp.utime;
+  if (holding_) {
+    r.event = HoldEvent::kLeft;
+    holding_ = false;
+  }
+  MotorCommand c;
+  c.utime = sp.utime;
+  c.seq = sp.seq;
+  bool moving = false;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double target = sp.enable ? sp.speed_m_s[i] : 0.0;
+    const double speed = shapers_[i].Step(target, dt_s);
+    c.velocity_rad_s[i] = RimSpeedToMotor(speed, i, model_);
+    moving = moving || speed != 0.0;
+  }
+  c.enable = sp.enable || moving;
+  r.command = c;
+  return r;
+}
+
+}  // namespace occ::drivetrain

@@ -1,0 +1,89 @@
+// Drivetrain manager logic: motor ticks -> wheel state, wheel set-points -> motor
+// commands with limits, and the stale set-point hold. Pure, with explicit tick times.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "drivetrain/drivetrain_model.h"
+#include "drivetrain/setpoint_shaper.h"
+
+namespace occ::drivetrain {
+
+struct DrivetrainConfig {
+  ShaperLimits limits;
+  // A set-point older than this at a motor tick (tick clock) -> hold zero speed.
+  double setpoint_timeout_s = 0.020;
+  // A motor's data is usable when all of `status_required` and none of `status_fault`
+  // are set in its status (src/common/motor_status.h: Operation Enabled required;
+  // Fault, Heartbeat Lost, No Data invalidate).
+  StatusMasks status;
+  // Upper bound on the dt between set-points used by the limits.
+  double max_step_s = 0.05;
+};
+
+// Throws ConfigError naming file, key and value.
+DrivetrainConfig LoadDrivetrainConfig(const std::string& path);
+DrivetrainConfig ParseDrivetrainConfig(const std::string& yaml, const std::string& origin);
+
+struct WheelSetpoint {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  std::array<double, kNumWheels> speed_m_s{};  // rim speed, positive = forward
+  bool enable = false;
+};
+
+struct MotorCommand {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  std::array<double, kNumWheels> velocity_rad_s{};  // motor side, motor sign convention
+  bool enable = false;
+};
+
+enum class HoldEvent { kNone, kEntered, kLeft };
+
+struct TickResult {
+  WheelState wheel;
+  int invalid_wheels = 0;
+  // Set while holding: the zero command to publish for this tick.
+  std::optional<MotorCommand> hold_command;
+  HoldEvent event = HoldEvent::kNone;
+  double setpoint_age_s = 0.0;  // age of the newest set-point at this tick
+};
+
+struct SetpointResult {
+  std::optional<MotorCommand> command;  // empty if the set-point was rejected or stale
+  bool stale = false;                   // older than the timeout at the newest tick
+  HoldEvent event = HoldEvent::kNone;
+};
+
+class DrivetrainManager {
+ public:
+  DrivetrainManager(const DrivetrainConfig& config, const DrivetrainModel& model);
+
+  // One motor tick. Before the first set-point the manager holds, with the age
+  // counted from the first tick.
+  TickResult OnMotorState(const MotorState& m);
+  // A set-point; rejected if non-finite or not newer than the newest accepted one,
+  // ignored (stale) if older than the timeout at the newest tick.
+  SetpointResult OnSetpoint(const WheelSetpoint& sp);
+
+  bool holding() const { return holding_; }
+  const DrivetrainModel& model() const { return model_; }
+  const DrivetrainConfig& config() const { return config_; }
+
+ private:
+  MotorCommand ZeroCommand(int64_t utime, int64_t seq) const;
+
+  DrivetrainConfig config_;
+  DrivetrainModel model_;
+  std::array<SetpointShaper, kNumWheels> shapers_;
+  bool holding_ = true;
+  int64_t last_setpoint_utime_ = -1;  // newest accepted set-point
+  int64_t first_tick_utime_ = -1;
+  int64_t last_tick_utime_ = -1;
+};
+
+}  // namespace occ::drivetrain

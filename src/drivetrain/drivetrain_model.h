@@ -1,0 +1,78 @@
+// Drivetrain model: the only place that knows the gear ratio, the motor signs and the
+// motor-side units (DESIGN.md §3). Motor side uses the motor sign convention (left and
+// right motors are mounted mirrored); wheel side is positive = forward for every wheel.
+//
+//   wheel angle  [rad] = sign * motor position / gear
+//   rim speed    [m/s] = sign * motor velocity / gear * r
+//   wheel torque [N m] = sign * motor current * torque_gain,
+//                        torque_gain = k_t * gear * efficiency (DESIGN.md §8)
+//   motor target [rad/s] = sign * rim speed / r * gear
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "common/robot_config.h"
+
+namespace occ::drivetrain {
+
+struct MotorModel {
+  double sign = 1.0;              // +1 or -1: motor positive turns the wheel forward if +1
+  double torque_gain_nm_a = 2.3;  // wheel torque per motor amp [N m/A]
+};
+
+struct DrivetrainModel {
+  double gear_ratio = 264.0;  // motor : wheel
+  double wheel_radius_m = 0.030;
+  std::array<MotorModel, kNumWheels> motors;
+};
+
+// Nominal model from config/robot.yaml: k_t * gear * efficiency for every motor.
+DrivetrainModel ModelFromRobot(const RobotConfig& robot);
+
+// Per-motor calibration file (written by the calibration tool, format in README.md):
+//   motors:            # exactly four entries, order FL, FR, RR, RL
+//     - sign: 1                        # optional, default from robot.yaml
+//       torque_constant_nm_a: 0.0131   # k_t, together with ...
+//       gear_efficiency: 0.66          # ... efficiency, or instead of both:
+//       torque_gain_nm_a: 2.28         # combined k_t * gear * efficiency
+// Returns `nominal` with the file's values applied; throws ConfigError naming the key.
+DrivetrainModel LoadCalibration(const std::string& path, const DrivetrainModel& nominal);
+DrivetrainModel ParseCalibration(const std::string& yaml, const std::string& origin,
+                                 const DrivetrainModel& nominal);
+
+// Motor-side tick as reported by the controllers.
+struct MotorState {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  std::array<double, kNumWheels> position_rad{};
+  std::array<double, kNumWheels> velocity_rad_s{};
+  std::array<double, kNumWheels> current_a{};
+  std::array<int32_t, kNumWheels> status{};
+};
+
+struct WheelState {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  std::array<double, kNumWheels> angle_rad{};
+  std::array<double, kNumWheels> speed_m_s{};
+  std::array<double, kNumWheels> torque_nm{};
+  std::array<bool, kNumWheels> valid{};
+};
+
+// Bits of motor_state_t.status (values of src/common/motor_status.h).
+struct StatusMasks {
+  uint32_t required = 1u << 0;                         // kOperationEnabled
+  uint32_t fault = (1u << 1) | (1u << 2) | (1u << 8);  // kFault, kHeartbeatLost, kNoData
+};
+
+// Converts one tick. A wheel whose status lacks a required bit or has a fault bit, or
+// whose data is non-finite, gets valid = false and zeros (never NaN downstream).
+WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model,
+                        const StatusMasks& masks);
+
+// Motor shaft target for a wheel rim speed.
+double RimSpeedToMotor(double speed_m_s, int wheel, const DrivetrainModel& model);
+
+}  // namespace occ::drivetrain

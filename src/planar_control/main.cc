@@ -1,0 +1,54 @@
+// occ_planar_control: operator command -> four wheel speed set-points (thesis §4.2.3).
+//   in:  OCC_TELEOP       teleop_t       latest operator command (v, omega, deadman)
+//   in:  OCC_WHEEL_STATE  wheel_state_t  the tick clock: one plan per tick
+//   out: OCC_WHEEL_PLAN   wheel_speeds_t rim speeds v -/+ omega*w, seq/utime of the tick
+//   out: OCC_HEALTH       health_t       10 Hz; rejected = bad commands, stale = stale ticks
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "common/config.h"
+#include "common/node.h"
+#include "common/robot_config.h"
+#include "planar_control/planar_node.h"
+
+namespace {
+
+struct Flags {
+  std::string lcm_url;
+  std::string config = "config/planar_control.yaml";
+  std::string robot = "config/robot.yaml";
+};
+
+int Run(const Flags& flags) {
+  const occ::RobotConfig robot = occ::LoadRobotConfig(flags.robot);
+  const occ::planar::PlanarConfig config = occ::planar::LoadPlanarConfig(flags.config, robot);
+  lcm::LCM lcm(occ::ResolveLcmUrl(flags.lcm_url));
+  if (!lcm.good()) {
+    spdlog::error("planar_control: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
+    return 1;
+  }
+  occ::planar::PlanarNode node(lcm, config);
+  spdlog::info("planar_control: running (w_front {} m, w_rear {} m, teleop timeout {} s)",
+               config.w_front_m, config.w_rear_m, config.teleop_timeout_s);
+  occ::RunOptions options;
+  options.node_name = "planar_control";
+  return occ::RunNode(lcm, node.counters(), options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"OCC planar control: (v, omega) from teleop -> four wheel speeds per tick"};
+  Flags flags;
+  app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
+  app.add_option("--config", flags.config, "planar control config")->capture_default_str();
+  app.add_option("--robot", flags.robot, "robot config (geometry)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return Run(flags);
+  } catch (const occ::ConfigError& e) {
+    spdlog::error("planar_control: {}", e.what());
+    return 2;
+  }
+}

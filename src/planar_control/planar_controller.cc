@@ -1,0 +1,114 @@
+#include "planar_control/planar_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config.h"
+
+namespace occ::planar {
+namespace {
+
+PlanarConfig ReadPlanarConfig(const ConfigReader& c, const RobotConfig& robot) {
+  PlanarConfig p;
+  p.w_front_m = robot.geometry.w_front_m;
+  p.w_rear_m = robot.geometry.w_rear_m;
+  p.max_linear_speed_m_s = c.GetDouble("max_linear_speed_m_s", Range::Closed(1e-3, 1.0));
+  p.max_angular_speed_rad_s = c.GetDouble("max_angular_speed_rad_s", Range::Closed(1e-3, 10.0));
+  p.linear_accel_m_s2 = c.GetDouble("linear_accel_m_s2", Range::Closed(1e-3, 10.0));
+  p.angular_accel_rad_s2 = c.GetDouble("angular_accel_rad_s2", Range::Closed(1e-3, 100.0));
+  p.stop_linear_decel_m_s2 = c.GetDouble("stop_linear_decel_m_s2", Range::Closed(1e-3, 10.0));
+  p.stop_angular_decel_rad_s2 =
+      c.GetDouble("stop_angular_decel_rad_s2", Range::Closed(1e-3, 100.0));
+  p.teleop_timeout_s = c.GetDouble("teleop_timeout_s", Range::Closed(0.0, 60.0));
+  p.max_step_s = c.GetDouble("max_step_s", p.max_step_s, Range::Closed(1e-4, 1.0));
+  c.Finish();
+  return p;
+}
+
+bool Finite(const TeleopCommand& c) {
+  return std::isfinite(c.linear_speed_m_s) && std::isfinite(c.angular_speed_rad_s);
+}
+
+}  // namespace
+
+PlanarConfig LoadPlanarConfig(const std::string& path, const RobotConfig& robot) {
+  return ReadPlanarConfig(ConfigReader::FromFile(path), robot);
+}
+
+PlanarConfig ParsePlanarConfig(const std::string& yaml, const std::string& origin,
+                               const RobotConfig& robot) {
+  return ReadPlanarConfig(ConfigReader::FromString(yaml, origin), robot);
+}
+
+std::array<double, kNumWheels> SkidSteer(const BodySpeed& body, double w_front_m, double w_rear_m) {
+  std::array<double, kNumWheels> out{};
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double w = IsFront(i) ? w_front_m : w_rear_m;
+    const double side = IsLeft(i) ? -1.0 : 1.0;  // turning left slows the left wheels
+    out[i] = body.linear_m_s + side * body.angular_rad_s * w;
+  }
+  return out;
+}
+
+double RateLimit(double current, double target, double max_rate, double dt_s) {
+  const double step = max_rate * dt_s;
+  return current + std::clamp(target - current, -step, step);
+}
+
+const char* ToString(CommandState s) {
+  switch (s) {
+    case CommandState::kNone:
+      return "no command";
+    case CommandState::kActive:
+      return "running";
+    case CommandState::kDeadmanReleased:
+      return "deadman released";
+    case CommandState::kStale:
+      return "stale teleop";
+  }
+  return "?";
+}
+
+bool PlanarController::SetCommand(const TeleopCommand& cmd, int64_t arrival_utime) {
+  if (!Finite(cmd) || std::abs(cmd.linear_speed_m_s) > config_.max_linear_speed_m_s ||
+      std::abs(cmd.angular_speed_rad_s) > config_.max_angular_speed_rad_s) {
+    return false;
+  }
+  command_ = cmd;
+  has_command_ = true;
+  arrival_utime_ = arrival_utime;
+  return true;
+}
+
+CommandState PlanarController::Classify(int64_t tick_utime) const {
+  if (!has_command_) return CommandState::kNone;
+  const double age_s = 1e-6 * static_cast<double>(tick_utime - arrival_utime_);
+  if (config_.teleop_timeout_s > 0.0 && age_s > config_.teleop_timeout_s) {
+    return CommandState::kStale;
+  }
+  return command_.deadman ? CommandState::kActive : CommandState::kDeadmanReleased;
+}
+
+PlanarOutput PlanarController::Step(int64_t tick_utime, double dt_s) {
+  if (has_command_ && arrival_utime_ < 0) arrival_utime_ = tick_utime;
+  const double dt = std::clamp(dt_s, 0.0, config_.max_step_s);
+  PlanarOutput out;
+  out.state = Classify(tick_utime);
+  if (out.state == CommandState::kActive) {
+    body_.linear_m_s =
+        RateLimit(body_.linear_m_s, command_.linear_speed_m_s, config_.linear_accel_m_s2, dt);
+    body_.angular_rad_s = RateLimit(body_.angular_rad_s, command_.angular_speed_rad_s,
+                                    config_.angular_accel_rad_s2, dt);
+  } else {
+    body_.linear_m_s = RateLimit(body_.linear_m_s, 0.0, config_.stop_linear_decel_m_s2, dt);
+    body_.angular_rad_s =
+        RateLimit(body_.angular_rad_s, 0.0, config_.stop_angular_decel_rad_s2, dt);
+  }
+  out.body = body_;
+  out.speed_m_s = SkidSteer(body_, config_.w_front_m, config_.w_rear_m);
+  const bool moving = body_.linear_m_s != 0.0 || body_.angular_rad_s != 0.0;
+  out.enable = out.state == CommandState::kActive || moving;
+  return out;
+}
+
+}  // namespace occ::planar

@@ -1,0 +1,96 @@
+// Planar control: operator command (v, omega) -> four wheel rim speeds of the
+// skid-steered robot (thesis §4.2.3, "planar control" block).
+//
+// Pure logic, no clock and no LCM (STYLE.md 2): the node calls SetCommand() when a
+// teleop message arrives and Step() on every wheel-state tick with dt from the
+// tick timestamps. All times are tick-clock microseconds.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "common/robot_config.h"
+
+namespace occ::planar {
+
+struct PlanarConfig {
+  double w_front_m = 0.160;  // lateral distance front wheels - COM (robot.yaml)
+  double w_rear_m = 0.110;   // lateral distance rear wheels - COM (robot.yaml)
+  // Commands beyond these are rejected (not clipped): a wrong unit or sign upstream
+  // must show up in the rejected counter, not as a silently saturated drive.
+  double max_linear_speed_m_s = 0.10;
+  double max_angular_speed_rad_s = 1.0;
+  // Rate limits on the body speeds, applied to commanded motion.
+  double linear_accel_m_s2 = 0.10;
+  double angular_accel_rad_s2 = 1.0;
+  // Rate limits when stopping (deadman released, stale or missing command).
+  double stop_linear_decel_m_s2 = 0.20;
+  double stop_angular_decel_rad_s2 = 2.0;
+  // A command older than this (tick clock) is stale; 0 = never stale.
+  double teleop_timeout_s = 0.5;
+  // Upper bound on the dt of one step, so a gap in the ticks cannot jump the speeds.
+  double max_step_s = 0.05;
+};
+
+// Loads config/planar_control.yaml; geometry comes from the robot config.
+// Throws ConfigError naming file, key and value.
+PlanarConfig LoadPlanarConfig(const std::string& path, const RobotConfig& robot);
+// Same, from YAML text (tests); `origin` names it in errors.
+PlanarConfig ParsePlanarConfig(const std::string& yaml, const std::string& origin,
+                               const RobotConfig& robot);
+
+struct BodySpeed {
+  double linear_m_s = 0.0;     // positive = forward
+  double angular_rad_s = 0.0;  // positive = turn left
+};
+
+// Skid-steer mapping: left wheels v - omega*w, right wheels v + omega*w, with w = w_front
+// for the front pair and w_rear for the rear pair. Rim speeds, positive = forward,
+// order FL, FR, RR, RL.
+std::array<double, kNumWheels> SkidSteer(const BodySpeed& body, double w_front_m, double w_rear_m);
+
+// Moves `current` towards `target` by at most max_rate * dt.
+double RateLimit(double current, double target, double max_rate, double dt_s);
+
+struct TeleopCommand {
+  double linear_speed_m_s = 0.0;
+  double angular_speed_rad_s = 0.0;
+  bool deadman = false;
+};
+
+enum class CommandState { kNone, kActive, kDeadmanReleased, kStale };
+const char* ToString(CommandState s);
+
+struct PlanarOutput {
+  std::array<double, kNumWheels> speed_m_s{};
+  BodySpeed body;
+  bool enable = false;  // false once stopped for lack of a live command
+  CommandState state = CommandState::kNone;
+};
+
+class PlanarController {
+ public:
+  explicit PlanarController(const PlanarConfig& config) : config_(config) {}
+
+  // Accepts a command that arrived at tick time `arrival_utime` (the newest tick seen
+  // when it arrived; < 0 if no tick has been seen yet: the next Step() stamps it).
+  // Returns false and keeps the previous command if it is non-finite or out of range.
+  bool SetCommand(const TeleopCommand& cmd, int64_t arrival_utime);
+
+  // One tick at tick time `tick_utime`; dt_s is clamped to [0, max_step_s].
+  PlanarOutput Step(int64_t tick_utime, double dt_s);
+
+  const PlanarConfig& config() const { return config_; }
+
+ private:
+  CommandState Classify(int64_t tick_utime) const;
+
+  PlanarConfig config_;
+  TeleopCommand command_;
+  bool has_command_ = false;
+  int64_t arrival_utime_ = -1;
+  BodySpeed body_;
+};
+
+}  // namespace occ::planar

@@ -1,0 +1,103 @@
+// Teleop sources wired to LCM. Each publishes teleop_t on OCC_TELEOP; missions also
+// publish obstacle_t on OCC_OBSTACLE at their announced times.
+//   mission, clock ticks: one command per OCC_WHEEL_STATE tick, utime = the tick's utime,
+//                         mission time = tick utime - first tick utime (lockstep-safe)
+//   mission, clock wall:  one command per timer period, utime = wall clock
+//   gamepad / keyboard:   one command per timer period, utime = wall clock
+// Every source sends a stop (deadman released) when it ends.
+#pragma once
+
+#include <functional>
+#include <lcm/lcm-cpp.hpp>
+#include <memory>
+#include <string>
+
+#include "common/node.h"
+#include "teleop/gamepad_device.h"
+#include "teleop/keyboard_mapper.h"
+#include "teleop/mission_runner.h"
+#include "teleop/teleop_config.h"
+
+namespace occ::teleop {
+
+class MissionNode {
+ public:
+  MissionNode(lcm::LCM& lcm, const Mission& mission);
+  MissionNode(const MissionNode&) = delete;
+  MissionNode& operator=(const MissionNode&) = delete;
+
+  // Follow the tick clock: subscribes OCC_WHEEL_STATE.
+  void SubscribeTicks();
+  // One step of mission time at `clock_utime` (also the messages' utime).
+  void OnClock(int64_t clock_utime);
+  bool done() const { return done_; }
+  const HealthCounters& counters() const { return counters_; }
+
+ private:
+  lcm::LCM& lcm_;
+  MissionRunner runner_;
+  std::string source_;
+  HealthCounters counters_;
+  int64_t seq_ = 0;
+  int64_t obstacle_seq_ = 0;
+  int last_segment_ = -2;
+  bool done_ = false;
+};
+
+class GamepadNode {
+ public:
+  GamepadNode(lcm::LCM& lcm, const GamepadConfig& config);
+  int fd() const { return device_ ? device_->fd() : -1; }
+  void OnReadable();
+  // Publishes the current command; reopens a lost device every reconnect period.
+  void OnTimer(int64_t now_us);
+  void PublishStop();
+  const HealthCounters& counters() const { return counters_; }
+
+ private:
+  void Publish(const PadCommand& c);
+  void TryOpen(int64_t now_us);
+
+  lcm::LCM& lcm_;
+  GamepadConfig config_;
+  GamepadMapper mapper_;
+  std::unique_ptr<GamepadDevice> device_;
+  HealthCounters counters_;
+  int64_t next_open_us_ = 0;
+  int64_t seq_ = 0;
+  bool reported_missing_ = false;
+};
+
+class KeyboardNode {
+ public:
+  KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config);
+  // Handles the bytes read from the terminal.
+  void OnBytes(const std::string& bytes);
+  void OnTimer();
+  void PublishStop();
+  bool quit() const { return quit_; }
+  const HealthCounters& counters() const { return counters_; }
+
+ private:
+  void Publish(const KeyCommand& c);
+
+  lcm::LCM& lcm_;
+  KeyboardMapper mapper_;
+  HealthCounters counters_;
+  int64_t seq_ = 0;
+  bool quit_ = false;
+};
+
+// A poll loop over LCM and one optional descriptor with a periodic timer; publishes
+// health at 10 Hz; returns on SIGINT/SIGTERM or when keep_going() is false.
+struct LoopOptions {
+  std::string node_name = "teleop";
+  int64_t period_us = 50000;
+  std::function<int()> extra_fd;  // -1 = none right now
+  std::function<void()> on_readable;
+  std::function<void(int64_t now_us)> on_timer;
+  std::function<bool()> keep_going;
+};
+int RunLoop(lcm::LCM& lcm, const HealthCounters& counters, const LoopOptions& options);
+
+}  // namespace occ::teleop
