@@ -1,28 +1,42 @@
 # The full stack on the physics simulator, lockstep, one host. The simulator starts
 # last, once every control node reports ready, and ends the graph when its run is over.
 # Runs in a private network namespace (occ_launch does that for graphs with a simulator).
+# Variables select the control mode (see tools/demo.sh), e.g.
+#   ./occ launch config/graphs/sim.yaml --set FF_ENABLED=false --set DT_INPUT=OCC_WHEEL_PLAN
 name: sim
 lcm_url: udpm://239.255.76.67:7667?ttl=0
 record: true
+vars:
+  TRACK: sim/tracks/reference.yaml
+  MISSION: config/missions/reference_track.yaml
+  SEED: "1"
+  RATE_HZ: "500"
+  FF_ENABLED: "true"
+  FF_MODE: exact
+  FB_ENABLED: "true"
+  FB_MODE: default
+  FB_INPUT: OCC_WHEEL_FF
+  DT_INPUT: OCC_WHEEL_FB
 nodes:
   - name: drivetrain
-    command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel OCC_WHEEL_FB
+    command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel ${DT_INPUT}
     host: robot
-    restart: never
   - name: planar_control
     command: occ_planar_control --robot ${REPO}/config/robot.yaml --config ${REPO}/config/planar_control.yaml
     host: base
   - name: feedforward
-    command: occ_feedforward --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedforward.yaml --input OCC_WHEEL_PLAN --output OCC_WHEEL_FF
+    command: occ_feedforward --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedforward.yaml --mode ${FF_MODE} --input OCC_WHEEL_PLAN --output OCC_WHEEL_FF
     host: robot
+    enabled: ${FF_ENABLED}
   - name: feedback
-    command: occ_feedback --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedback.yaml --input OCC_WHEEL_FF --output OCC_WHEEL_FB
+    command: occ_feedback --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedback.yaml --mode ${FB_MODE} --input ${FB_INPUT} --output OCC_WHEEL_FB
     host: robot
+    enabled: ${FB_ENABLED}
   - name: teleop
-    command: occ_teleop --source mission --mission ${REPO}/config/missions/reference_track.yaml
+    command: occ_teleop --source mission --mission ${REPO}/${MISSION}
     host: base
   - name: sim
-    command: occ_sim --track ${REPO}/sim/tracks/reference.yaml --robot ${REPO}/config/robot.yaml --mode lockstep
+    command: occ_sim --track ${REPO}/${TRACK} --robot ${REPO}/config/robot.yaml --mode lockstep --rate-hz ${RATE_HZ} --seed ${SEED}
     host: robot
     simulator: true
     ends_graph: true

@@ -1,6 +1,8 @@
 #include "launcher/graph.h"
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "common/config.h"
 
@@ -44,6 +46,7 @@ NodeSpec ReadNode(const ConfigReader& c) {
   n.stop_timeout_s = c.GetDouble("stop_timeout_s", 7.0, Range::Closed(0.0, 600.0));
   n.simulator = c.GetBool("simulator", false);
   n.ends_graph = c.GetBool("ends_graph", false);
+  n.enabled = c.GetBool("enabled", true);
   c.Finish();
   return n;
 }
@@ -54,14 +57,14 @@ Graph ReadGraph(const ConfigReader& c) {
   g.name = c.GetString("name");
   g.lcm_url = c.GetString("lcm_url", g.lcm_url);
   g.record = c.GetBool("record", true);
+  c.Has("vars");  // substituted before parsing
   std::set<std::string> names;
   for (const ConfigReader& node : c.Children("nodes")) {
-    g.nodes.push_back(ReadNode(node));
-    if (!names.insert(g.nodes.back().name).second) {
-      node.Fail("name", "value '" + g.nodes.back().name + "' is used twice");
-    }
+    NodeSpec n = ReadNode(node);
+    if (!names.insert(n.name).second) node.Fail("name", "value '" + n.name + "' is used twice");
+    if (n.enabled) g.nodes.push_back(n);
   }
-  if (g.nodes.empty()) c.Fail("nodes", "must list at least one node");
+  if (g.nodes.empty()) c.Fail("nodes", "must list at least one enabled node");
   c.Finish();
   return g;
 }
@@ -81,10 +84,55 @@ bool Graph::HasSimulator() const {
   return false;
 }
 
-Graph LoadGraph(const std::string& path) { return ReadGraph(ConfigReader::FromFile(path)); }
+// Substitutes ${NAME} for the graph's variables; ${RUN_DIR}, ${REPO} and ${BUILD} are
+// left for Expand() at spawn time.
+std::string SubstituteVars(const std::string& yaml, const std::string& origin,
+                           const Vars& overrides) {
+  Vars vars;
+  const ConfigReader raw = ConfigReader::FromString(yaml, origin);
+  if (raw.HasChild("vars")) {
+    const ConfigReader v = raw.Child("vars");
+    for (const std::string& key : v.Keys()) vars[key] = v.GetString(key);
+  }
+  for (const auto& [key, value] : overrides) {
+    if (vars.count(key) == 0) {
+      throw ConfigError(origin + ": vars." + key +
+                        ": --set names a variable the graph does not declare");
+    }
+    vars[key] = value;
+  }
+  static const std::set<std::string> kSpawnTime = {"RUN_DIR", "REPO", "BUILD"};
+  std::string out;
+  size_t i = 0;
+  while (i < yaml.size()) {
+    const size_t at = yaml.find("${", i);
+    if (at == std::string::npos) break;
+    const size_t end = yaml.find('}', at);
+    if (end == std::string::npos) break;
+    const std::string name = yaml.substr(at + 2, end - at - 2);
+    out += yaml.substr(i, at - i);
+    if (kSpawnTime.count(name)) {
+      out += yaml.substr(at, end - at + 1);
+    } else if (vars.count(name)) {
+      out += vars[name];
+    } else {
+      throw ConfigError(origin + ": ${" + name + "}: not a declared variable (see vars:)");
+    }
+    i = end + 1;
+  }
+  return out + yaml.substr(i);
+}
 
-Graph ParseGraph(const std::string& yaml, const std::string& origin) {
-  return ReadGraph(ConfigReader::FromString(yaml, origin));
+Graph LoadGraph(const std::string& path, const Vars& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseGraph(text.str(), path, overrides);
+}
+
+Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides) {
+  return ReadGraph(ConfigReader::FromString(SubstituteVars(yaml, origin, overrides), origin));
 }
 
 std::vector<std::string> Expand(const std::vector<std::string>& argv, const std::string& run_dir,

@@ -2,6 +2,7 @@
 // in which order, and how to supervise them. Loaded once, validated by ConfigReader.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct NodeSpec {
   double stop_timeout_s = 7.0;    // SIGTERM, then SIGKILL after this long (as procman)
   bool simulator = false;         // a simulator: the graph must run isolated
   bool ends_graph = false;        // the graph stops when this node exits cleanly
+  bool enabled = true;            // false: listed but not started (e.g. through a variable)
 };
 
 struct Graph {
@@ -31,9 +33,15 @@ struct Graph {
   bool HasSimulator() const;
 };
 
-// Throws ConfigError naming the file, key and value.
-Graph LoadGraph(const std::string& path);
-Graph ParseGraph(const std::string& yaml, const std::string& origin);
+// Variables: a graph may declare `vars:` (name: default value); every ${NAME} in the
+// file's text is replaced by `overrides[NAME]` or that default before it is parsed, so
+// one graph serves several control modes (e.g. --set FF_MODE=exact); write lines that
+// hold ${...} in YAML block style (a flow map's braces would clash). Nodes with
+// `enabled: false` are dropped. Throws ConfigError naming the file, key and value
+// (an unknown ${NAME} included).
+using Vars = std::map<std::string, std::string>;
+Graph LoadGraph(const std::string& path, const Vars& overrides = {});
+Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides = {});
 
 // Replaces ${RUN_DIR}, ${REPO} and ${BUILD} in every argument.
 std::vector<std::string> Expand(const std::vector<std::string>& argv, const std::string& run_dir,

@@ -50,13 +50,24 @@ int main(int argc, char** argv) {
                "do not create a private network namespace for a simulator graph");
   app.add_flag("--allow-shared-network", allow_shared,
                "let a simulator graph run on a shared network (can reach real robots!)");
+  std::vector<std::string> sets;
+  app.add_option("--set", sets, "override a graph variable: NAME=VALUE (repeatable)");
   app.add_option("--emit-systemd", emit_dir,
                  "write systemd units for --host's nodes to DIR and exit");
   CLI11_PARSE(app, argc, argv);
 
   occ::launch::Graph graph;
+  occ::launch::Vars vars;
+  for (const auto& kv : sets) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::fprintf(stderr, "occ_launch: --set %s: expected NAME=VALUE\n", kv.c_str());
+      return 2;
+    }
+    vars[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
   try {
-    graph = occ::launch::LoadGraph(graph_file);
+    graph = occ::launch::LoadGraph(graph_file, vars);
   } catch (const occ::ConfigError& e) {
     std::fprintf(stderr, "occ_launch: %s\n", e.what());
     return 2;

@@ -40,6 +40,25 @@ TEST(Graph, ExpandsRunDirRepoAndBuild) {
             (std::vector<std::string>{"x", "/r/a.log", "/src/config//b"}));
 }
 
+TEST(Graph, VariablesSelectModesAndDisableNodes) {
+  const std::string yaml =
+      "name: g\nvars: {FF: 'true', MODE: exact}\nnodes:\n"
+      "  - name: ff\n"
+      "    command: occ_feedforward --mode ${MODE} --log ${RUN_DIR}/x\n"
+      "    enabled: ${FF}\n"
+      "  - {name: dt, command: occ_drivetrain}\n";
+  const Graph on = ParseGraph(yaml, "g.yaml");
+  ASSERT_EQ(on.nodes.size(), 2u);
+  EXPECT_EQ(on.nodes[0].command, (std::vector<std::string>{"occ_feedforward", "--mode", "exact",
+                                                           "--log", "${RUN_DIR}/x"}));
+  const Graph off = ParseGraph(yaml, "g.yaml", {{"FF", "false"}});
+  ASSERT_EQ(off.nodes.size(), 1u);
+  EXPECT_EQ(off.nodes[0].name, "dt");
+  EXPECT_THROW(ParseGraph(yaml, "g.yaml", {{"NOPE", "1"}}), ConfigError);
+  EXPECT_THROW(ParseGraph("name: g\nnodes:\n  - name: a\n    command: x ${UNDECLARED}\n", "g"),
+               ConfigError);
+}
+
 TEST(Graph, ShippedGraphsLoad) {
   for (const char* f :
        {"config/graphs/sim.yaml", "config/graphs/robot.yaml", "config/graphs/base_station.yaml"}) {
