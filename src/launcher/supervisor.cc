@@ -113,6 +113,31 @@ void Supervisor::Event(const std::string& line) {
   std::fflush(options_.out);
 }
 
+static std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// run.json: what ran, so that reports and replays can find the track, configs and modes.
+void Supervisor::WriteRunInfo() const {
+  std::ofstream out(options_.run_dir + "/run.json");
+  out << "{\n  \"graph\": " << JsonString(graph_.name)
+      << ",\n  \"graph_file\": " << JsonString(graph_.file)
+      << ",\n  \"lcm_url\": " << JsonString(options_.lcm_url) << ",\n  \"nodes\": {";
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    std::vector<std::string> argv = Expand(nodes_[i].spec.command, options_.run_dir,
+                                           options_.repo_dir, options_.bin_dir + "/..");
+    out << (i ? "," : "") << "\n    " << JsonString(nodes_[i].spec.name) << ": [";
+    for (size_t j = 0; j < argv.size(); ++j) out << (j ? ", " : "") << JsonString(argv[j]);
+    out << "]";
+  }
+  out << "\n  }\n}\n";
+}
+
 void Supervisor::StartRecorder() {
   if (options_.logger.empty() || !graph_.record) return;
   const std::string log = options_.run_dir + "/run.lcmlog";
@@ -304,6 +329,7 @@ int Supervisor::Run(const std::atomic<bool>& stop) {
     Event("no nodes for host '" + options_.host + "' in " + graph_.file);
     return 1;
   }
+  WriteRunInfo();
   StartRecorder();
   while (true) {
     if (stop.load()) BeginStop("signal", exit_code_);

@@ -71,6 +71,7 @@ class Supervisor {
   void PrintStatus();
   void Event(const std::string& line);
   void StartRecorder();
+  void WriteRunInfo() const;
 
   Graph graph_;
   SupervisorOptions options_;

@@ -19,6 +19,8 @@ check "second starts after first is ready ($ready s <= $second s)" \
   "awk 'BEGIN{exit !($ready >= 0.35 && $second >= $ready)}'"
 check "per-node log files" "[ -f $tmp/ordered/first.log ] && [ -f $tmp/ordered/finisher.log ]"
 check "lcm-logger recorded health messages" "[ -s $tmp/ordered/run.lcmlog ]"
+check "run.json names every node's command" \
+  "python3 -c 'import json,sys; n=json.load(open(\"$tmp/ordered/run.json\"))[\"nodes\"]; sys.exit(sorted(n)!=[\"finisher\",\"first\",\"second\"] or n[\"first\"][1]!=\"--name\")'"
 
 # 2. restart: always -> the crashed node is back within 500 ms.
 "$launch" "$graphs/respawn.yaml" --run-dir "$tmp/respawn" > "$tmp/respawn.out" 2>&1
