@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""occ replay: re-run the control nodes of a recorded run on its recorded inputs.
+
+Plays the inputs of a log (motor state, teleop, obstacle announcements) with the real
+lcm-logplayer into a fresh graph of the run's control nodes only (no simulator, no
+bridge) in a private network namespace, records what the nodes publish, and compares it
+with the logged outputs tick by tick. The nodes are deterministic functions of their
+inputs, so set-points and commands must be identical; otherwise the first differing
+tick, channel and field are reported.
+
+Usage: ./occ replay RUN_DIR_OR_LOG [--speed S] [--out DIR]
+Exit: 0 identical, 1 different, 2 bad input.
+"""
+import argparse
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import occlog  # noqa: E402
+
+INPUTS = ["OCC_MOTOR_STATE", "OCC_TELEOP", "OCC_OBSTACLE"]
+OUTPUTS = ["OCC_WHEEL_STATE", "OCC_WHEEL_PLAN", "OCC_WHEEL_FF", "OCC_WHEEL_FB",
+           "OCC_MOTOR_CMD", "OCC_FF_STATUS", "OCC_FB_STATUS"]
+NOT_CONTROL = ("sim", "teleop", "motor_bridge", "can_emulator")
+
+
+def control_nodes(run_info):
+    """The recorded run's control nodes, in start order, with their exact argv."""
+    nodes = {}
+    for name, argv in run_info["nodes"].items():
+        if name in NOT_CONTROL or Path(argv[0]).name in ("occ_sim", "occ_teleop", "occ_motor_bridge"):
+            continue
+        nodes[name] = argv
+    return nodes
+
+
+def write_graph(path, nodes, log, speed, logplayer):
+    lines = ["# Written by occ replay.", "name: replay", "record: true", "nodes:"]
+    for name, argv in nodes.items():
+        lines += [f"  - name: {name}", f"    command: {' '.join(argv)}"]
+    regexp = "^(" + "|".join(INPUTS) + ")$"
+    lines += ["  - name: logplayer",
+              f"    command: {logplayer} --speed={speed} --regexp={regexp} {log}",
+              "    wait_ready: false",
+              # Recorded motor states must never reach a real robot: isolate like a simulator.
+              "    simulator: true",
+              "    ends_graph: true"]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def by_seq(log, build):
+    """{channel: {seq: message}} for the output channels; the first message per seq."""
+    out = {c: {} for c in OUTPUTS}
+    for channel, _, msg in occlog.read_log(log, build, set(OUTPUTS)):
+        out[channel].setdefault(msg.seq, msg)
+    return out
+
+
+def first_difference(a, b):
+    fa, fb = occlog.fields(a), occlog.fields(b)
+    for key in fa:
+        va, vb = fa[key], fb[key]
+        if isinstance(va, (list, tuple)):
+            for i, (x, y) in enumerate(zip(va, vb)):
+                if x != y and not (isinstance(x, float) and math.isnan(x) and math.isnan(y)):
+                    return f"{key}[{i}]: {x!r} != {y!r}"
+        elif va != vb:
+            return f"{key}: {va!r} != {vb!r}"
+    return None
+
+
+def compare(original, replayed):
+    """Returns (ticks compared, first difference or None)."""
+    compared = 0
+    first = None
+    seqs = sorted(original["OCC_MOTOR_CMD"])
+    for seq in seqs:
+        for channel in OUTPUTS:
+            a = original[channel].get(seq)
+            if a is None:
+                continue
+            b = replayed[channel].get(seq)
+            diff = "missing in the replay" if b is None else first_difference(a, b)
+            if diff and first is None:
+                first = (seq, channel, diff)
+        compared += 1
+        if first:
+            break
+    return compared, first
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("run", help="run folder (with run.json and run.lcmlog) or its run.lcmlog")
+    p.add_argument("--speed", type=float, default=1.0, help="lcm-logplayer speed multiplier")
+    p.add_argument("--out", help="folder for the replay's logs (default RUN/replay)")
+    p.add_argument("--build", default="build/default", help="build folder")
+    p.add_argument("--lcm-bin", required=True, help="folder of the lcm wheel's binaries")
+    args = p.parse_args()
+
+    run = Path(args.run)
+    run_dir = run.parent if run.is_file() else run
+    log = run if run.is_file() else run / "run.lcmlog"
+    info_file = run_dir / "run.json"
+    if not log.is_file() or not info_file.is_file():
+        print(f"occ replay: {run_dir} needs run.lcmlog and run.json (recorded by ./occ launch)",
+              file=sys.stderr)
+        return 2
+    nodes = control_nodes(json.loads(info_file.read_text()))
+    if not nodes:
+        print(f"occ replay: {info_file} lists no control nodes", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else run_dir / "replay"
+    out.mkdir(parents=True, exist_ok=True)
+    graph = out / "replay_graph.yaml"
+    write_graph(graph, nodes, log.resolve(), args.speed, Path(args.lcm_bin) / "lcm-logplayer")
+    print(f"[replay] {len(nodes)} control nodes ({', '.join(nodes)}) on the inputs of {log}")
+    launch = [str(Path(args.build) / "bin" / "occ_launch"), str(graph), "--run-dir", str(out),
+              "--status-interval-s", "0"]
+    rc = subprocess.run(launch, stdout=subprocess.DEVNULL).returncode
+    if rc != 0:
+        print(f"occ replay: the replay graph failed (exit {rc}); logs in {out}", file=sys.stderr)
+        return 1
+    original = by_seq(log, args.build)
+    replayed = by_seq(out / "run.lcmlog", args.build)
+    compared, first = compare(original, replayed)
+    if first:
+        seq, channel, diff = first
+        print(f"[replay] DIFFERENT at tick seq {seq}, channel {channel}, {diff} "
+              f"({compared} ticks compared)")
+        return 1
+    counts = ", ".join(f"{c} {len(original[c])}" for c in OUTPUTS if original[c])
+    print(f"[replay] identical: {compared} ticks, every output field equal ({counts})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
