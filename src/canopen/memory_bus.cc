@@ -41,6 +41,7 @@ std::optional<CanFrame> MemoryEndpoint::Receive() {
 
 bool MemoryEndpoint::RestartBus() {
   ++restarts_;
+  if (!restart_works_) return false;
   status_ = {BusState::kErrorActive, 0, 0};
   return true;
 }

@@ -28,6 +28,8 @@ class MemoryEndpoint : public FrameTransport {
   void Inject(const CanFrame& f) { rx_.push_back(f); }
   void set_tx_full(bool full) { tx_full_ = full; }
   void set_status(BusStatus s) { status_ = s; }
+  // false: RestartBus() fails and the state stays as it is.
+  void set_restart_works(bool w) { restart_works_ = w; }
   int restarts() const { return restarts_; }
   size_t pending() const { return rx_.size(); }
   int64_t sent() const { return sent_; }
@@ -39,6 +41,7 @@ class MemoryEndpoint : public FrameTransport {
   bool tx_full_ = false;
   BusStatus status_{BusState::kErrorActive, 0, 0};
   int restarts_ = 0;
+  bool restart_works_ = true;
   int64_t sent_ = 0;
 };
 

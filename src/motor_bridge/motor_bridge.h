@@ -1,0 +1,131 @@
+// The motor bridge's logic as a pure step over a frame transport: four CiA 402 drives
+// in cyclic synchronous velocity mode. No clock, no LCM: times are passed in.
+//
+//   Start():  NMT reset communication -> per drive: boot-up -> SDO set-up (mode 9,
+//             PDO mapping, SYNC period, heartbeats both ways, quick-stop deceleration,
+//             rated current read back) -> NMT start -> 402 machine to Operation Enabled.
+//   Tick():   received TPDOs/heartbeats/EMCY/error frames -> one MotorState; then one
+//             RPDO per drive (controlword, target velocity) and SYNC.
+//   OnCommand(): latest target speeds; older than watchdog_ms -> target 0 (or quick stop).
+//
+// Supervision per drive: heartbeat lost -> reported, no RPDOs to it, the others hold;
+// reappearing -> restarted (boot-up: full set-up); Fault -> fault reset (rate-limited)
+// and back to Operation Enabled; EMCY -> status. Bus: error frames counted, bus-off
+// recovered with RestartBus(), full transmit queue counted, never waited on.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "canopen/bus_load.h"
+#include "canopen/cia402.h"
+#include "canopen/heartbeat.h"
+#include "canopen/sdo_client.h"
+#include "canopen/transport.h"
+#include "motor_bridge/motor_bridge_config.h"
+
+namespace occ::motor_bridge {
+
+// Motor side, motor sign convention, order FL, FR, RR, RL.
+struct MotorCommand {
+  int64_t seq = 0;
+  std::array<double, 4> velocity_rad_s{};
+  bool enable = false;
+};
+
+struct MotorState {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  std::array<double, 4> position_rad{};
+  std::array<double, 4> velocity_rad_s{};
+  std::array<double, 4> current_a{};
+  std::array<double, 4> voltage_v{};
+  std::array<int32_t, 4> status{};  // common/motor_status.h
+};
+
+enum class DrivePhase { kBooting, kConfiguring, kStarting, kRunning, kLost };
+const char* ToString(DrivePhase p);
+
+struct DriveReport {
+  DrivePhase phase = DrivePhase::kBooting;
+  uint16_t statusword = 0;
+  bool heartbeat_ok = false;
+  uint16_t emcy_code = 0;  // last EMCY error code, 0 after an error reset
+  int64_t emcy_count = 0;
+  int64_t fault_resets = 0;
+  int64_t heartbeat_losses = 0;
+  int64_t restarts = 0;  // unexpected boot-ups (after set-up had finished)
+  std::string sdo_failure;
+};
+
+struct CanStatus {
+  canopen::BusStatus bus;
+  int64_t error_frames = 0;
+  int64_t bus_off_count = 0;  // bus-off episodes recovered
+  int64_t tx_dropped = 0;     // transmit queue full
+  int64_t tx_errors = 0;      // other send failures
+  canopen::BusLoad bus_load;
+  std::array<DriveReport, 4> drives;
+};
+
+class MotorBridge {
+ public:
+  MotorBridge(const MotorBridgeConfig& config, canopen::FrameTransport& bus);
+
+  void Start(int64_t now_us);
+  MotorState Tick(int64_t now_us);
+  // Returns false (and ignores it) for a command with non-finite speeds.
+  bool OnCommand(const MotorCommand& cmd, int64_t now_us);
+  // Orderly stop: quick stop to every running drive.
+  void Shutdown();
+
+  const CanStatus& status() const { return status_; }
+  bool AllRunning() const;
+  int64_t commands_rejected() const { return commands_rejected_; }
+  bool CommandFresh(int64_t now_us) const;
+
+ private:
+  struct Drive {
+    uint8_t node = 0;
+    DrivePhase phase = DrivePhase::kBooting;
+    int64_t phase_since_us = 0;
+    canopen::SdoClient sdo{0, 0};
+    canopen::HeartbeatConsumer heartbeat;
+    uint16_t statusword = 0;
+    uint16_t controlword = 0;
+    int32_t velocity_counts = 0;
+    int32_t position_counts = 0;
+    int16_t current_permille = 0;
+    int16_t voltage_counts = 0;
+    uint32_t rated_current_ma = 0;
+    bool fresh_tpdo = false;
+    bool emcy_active = false;
+    int64_t last_fault_reset_us = INT64_MIN / 2;
+  };
+
+  void ProcessFrame(const canopen::CanFrame& f, int64_t now_us);
+  void OnHeartbeat(Drive& d, canopen::NmtState s, int64_t now_us);
+  void OnErrorFrame(const canopen::CanFrame& f);
+  void Supervise(Drive& d, int64_t now_us);
+  void BeginConfigure(Drive& d, int64_t now_us);
+  void SetPhase(Drive& d, DrivePhase p, int64_t now_us);
+  void SendRpdo(Drive& d, int index, int64_t now_us);
+  void SuperviseBus(int64_t now_us);
+  void Send(const canopen::CanFrame& f);
+  int IndexOf(uint8_t node) const;
+
+  MotorBridgeConfig config_;
+  canopen::FrameTransport& bus_;
+  std::array<Drive, 4> drives_;
+  canopen::HeartbeatProducer producer_;
+  MotorCommand command_;
+  int64_t command_us_ = INT64_MIN / 2;
+  int64_t commands_rejected_ = 0;
+  int64_t seq_ = 0;
+  int64_t next_status_us_ = 0;
+  bool bus_off_ = false;
+  CanStatus status_;
+};
+
+}  // namespace occ::motor_bridge

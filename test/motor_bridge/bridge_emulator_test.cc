@@ -1,0 +1,376 @@
+// The bridge's pure step against the emulator's four CiA 402 drives on the in-memory
+// bus, with the first-order plant: boot, cyclic exchange, watchdog, supervision.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "can_emulator/can_emulator.h"
+#include "canopen/codec.h"
+#include "canopen/memory_bus.h"
+#include "canopen/pdo.h"
+#include "common/motor_status.h"
+#include "motor_bridge/motor_bridge.h"
+
+namespace occ::motor_bridge {
+namespace {
+
+using can_emulator::CanEmulator;
+using can_emulator::DriveParams;
+using canopen::CanFrame;
+namespace ms = motor_status;
+namespace cia402 = canopen::cia402;
+
+std::array<DriveParams, 4> DrivesFor(const MotorBridgeConfig& c) {
+  std::array<DriveParams, 4> p;
+  for (int i = 0; i < 4; ++i) {
+    p[i].node = c.node_ids[i];
+    p[i].units = c.units;
+  }
+  return p;
+}
+
+// Bridge and emulator in lockstep: per CAN period the bridge ticks, the drives answer
+// the SYNC, and the plant advances in 1 ms steps.
+struct Rig {
+  explicit Rig(MotorBridgeConfig c = {})
+      : config(c),
+        bridge_end(bus.Attach()),
+        emu_end(bus.Attach()),
+        tool_end(bus.Attach()),
+        bridge(config, *bridge_end),
+        emu(*emu_end, std::make_unique<can_emulator::FirstOrderPlant>(), DrivesFor(config)) {
+    emu.PowerOn(now_us);
+    bridge.Start(now_us);
+    emu.ProcessFrames(now_us);
+  }
+  int64_t period_us() const { return static_cast<int64_t>(1e6 / config.rate_hz); }
+  // One CAN period. `bridge_alive` = false: the bridge process is gone.
+  MotorState Step(bool bridge_alive = true) {
+    MotorState s;
+    if (bridge_alive) {
+      if (command) bridge.OnCommand(*command, now_us);
+      s = bridge.Tick(now_us);
+    }
+    while (tool_end->Receive()) {
+    }
+    emu.ProcessFrames(now_us);
+    for (int64_t t = 0; t < period_us(); t += 1000) {
+      emu.StepPlant(1e-3);
+      emu.ProcessFrames(now_us + t + 1000);
+    }
+    now_us += period_us();
+    return s;
+  }
+  // Steps until `done(state)` or `limit_ms`; returns the elapsed ms, or -1.
+  template <class F>
+  double RunUntil(F done, double limit_ms, bool bridge_alive = true) {
+    const int64_t start = now_us;
+    while (now_us - start <= limit_ms * 1000) {
+      last = Step(bridge_alive);
+      if (done(last)) return (now_us - start) / 1000.0;
+    }
+    return -1.0;
+  }
+  bool AllEnabled(const MotorState& s) const {
+    for (int i = 0; i < 4; ++i) {
+      if (!(s.status[i] & ms::kOperationEnabled)) return false;
+    }
+    return true;
+  }
+  void Command(std::array<double, 4> v, bool enable = true) {
+    MotorCommand c;
+    c.velocity_rad_s = v;
+    c.enable = enable;
+    command = c;
+  }
+
+  MotorBridgeConfig config;
+  canopen::MemoryBus bus;
+  std::unique_ptr<canopen::MemoryEndpoint> bridge_end, emu_end, tool_end;
+  MotorBridge bridge;
+  CanEmulator emu;
+  int64_t now_us = 0;
+  std::optional<MotorCommand> command;
+  MotorState last;
+};
+
+const std::array<double, 4> kSpeeds{100.0, -100.0, -50.0, 50.0};
+
+TEST(MotorBridgeBoot, AllFourDrivesReachOperationEnabledInCyclicSyncVelocity) {
+  Rig rig;
+  const double ms = rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500);
+  ASSERT_GE(ms, 0) << "not all drives enabled";
+  EXPECT_LT(ms, 200);
+  EXPECT_TRUE(rig.bridge.AllRunning());
+  for (int i = 0; i < 4; ++i) {
+    const auto& od = rig.emu.drive(i).od();
+    EXPECT_EQ(od.Get(cia402::kModesOfOperation, 0), 9u) << i;
+    EXPECT_EQ(od.Get(canopen::kTpdoMap, 0), 3u);
+    EXPECT_EQ(od.Get(canopen::kTpdoMap, 2), 0x606C0020u);
+    EXPECT_EQ(od.Get(canopen::kRpdoMap, 2), 0x60FF0020u);
+    EXPECT_EQ(od.Get(canopen::kCommCyclePeriod, 0), 2000u);
+    EXPECT_EQ(od.Get(canopen::kConsumerHeartbeat, 1), (127u << 16) | 40u);
+    EXPECT_EQ(od.Get(canopen::kProducerHeartbeat, 0), 20u);
+    EXPECT_EQ(rig.emu.drive(i).nmt(), canopen::NmtState::kOperational);
+    EXPECT_EQ(rig.bridge.status().drives[i].sdo_failure, "");
+  }
+  // The bridge's first frame was NMT reset communication to all nodes.
+  const auto first_nmt = std::find_if(rig.bus.log().begin(), rig.bus.log().end(),
+                                      [](const CanFrame& f) { return f.id == 0x000; });
+  ASSERT_NE(first_nmt, rig.bus.log().end());
+  EXPECT_EQ(first_nmt->data[0], 0x82);
+  EXPECT_EQ(first_nmt->data[1], 0);
+}
+
+TEST(MotorBridgeCycle, EveryTickIsSyncPlusOneRpdoPerDriveAndStateSeqCounts) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  const int64_t seq0 = rig.last.seq;
+  rig.bus.ClearLog();
+  const MotorState s = rig.Step();
+  EXPECT_EQ(s.seq, seq0 + 1);
+  int rpdos = 0, syncs = 0, tpdo1 = 0, tpdo2 = 0;
+  for (const CanFrame& f : rig.bus.log()) {
+    const uint32_t fc = canopen::FunctionCode(f.id);
+    if (f.id == 0x080) ++syncs;
+    if (fc == canopen::cob::kRpdo1) {
+      ++rpdos;
+      EXPECT_EQ(f.dlc, 6);
+    }
+    if (fc == canopen::cob::kTpdo1) ++tpdo1;
+    if (fc == canopen::cob::kTpdo2) ++tpdo2;
+  }
+  EXPECT_EQ(syncs, 1);
+  EXPECT_EQ(rpdos, 4);
+  EXPECT_EQ(tpdo1, 4);
+  EXPECT_EQ(tpdo2, 4);
+}
+
+TEST(MotorBridgeCycle, MeasuredSpeedsFollowCommands) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 100);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(rig.last.velocity_rad_s[i], kSpeeds[i], 0.01 * std::fabs(kSpeeds[i])) << i;
+    EXPECT_TRUE(ms::Usable(rig.last.status[i])) << rig.last.status[i];
+    EXPECT_FALSE(rig.last.status[i] & ms::kCommandStale);
+  }
+  // Position integrates the speed: 100 ms at 100 rad/s is about 10 rad.
+  EXPECT_GT(rig.last.position_rad[0], 8.0);
+  EXPECT_LT(rig.last.position_rad[1], -8.0);
+  // Disabled command: zero speed, drives stay enabled.
+  rig.Command(kSpeeds, false);
+  rig.RunUntil([](const MotorState&) { return false; }, 100);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(rig.last.velocity_rad_s[i], 0.0, 0.5);
+    EXPECT_TRUE(rig.last.status[i] & ms::kOperationEnabled);
+  }
+}
+
+// First tick whose RPDO to drive `node` carries target 0.
+int64_t FirstZeroTargetUs(const std::vector<std::pair<int64_t, CanFrame>>& rpdos, uint8_t node) {
+  for (const auto& [t, f] : rpdos) {
+    if (f.id == canopen::cob::kRpdo1 + node &&
+        canopen::SignExtend(canopen::GetLe(&f.data[2], 4), 32) == 0) {
+      return t;
+    }
+  }
+  return -1;
+}
+
+TEST(MotorBridgeWatchdog, TargetGoesToZeroWithinWatchdogPlusOneTick) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 50);
+  const int64_t last_command_us = rig.now_us - rig.period_us();
+  rig.command.reset();  // the drivetrain stops publishing
+  std::vector<std::pair<int64_t, CanFrame>> rpdos;
+  for (int k = 0; k < 30; ++k) {
+    rig.bus.ClearLog();
+    const int64_t t = rig.now_us;
+    rig.last = rig.Step();
+    for (const CanFrame& f : rig.bus.log()) {
+      if (canopen::FunctionCode(f.id) == canopen::cob::kRpdo1) rpdos.push_back({t, f});
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int64_t t0 = FirstZeroTargetUs(rpdos, rig.config.node_ids[i]);
+    ASSERT_GE(t0, 0) << i;
+    const int64_t after_us = t0 - last_command_us;
+    EXPECT_GT(after_us, 20000 - rig.period_us()) << "watchdog fired early";
+    EXPECT_LE(after_us, 20000 + rig.period_us()) << "watchdog late";
+  }
+  EXPECT_TRUE(rig.last.status[0] & ms::kCommandStale);
+  EXPECT_TRUE(rig.last.status[0] & ms::kOperationEnabled);  // zero-velocity policy
+}
+
+TEST(MotorBridgeWatchdog, QuickStopPolicyRampsToZeroAndReEnablesOnFreshCommands) {
+  MotorBridgeConfig c;
+  c.watchdog_action = WatchdogAction::kQuickStop;
+  Rig rig(c);
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 50);
+  rig.command.reset();
+  const double ms_to_qs = rig.RunUntil(
+      [](const MotorState& s) {
+        for (int i = 0; i < 4; ++i) {
+          if (!(s.status[i] & ms::kQuickStop) || std::fabs(s.velocity_rad_s[i]) > 1.0) return false;
+        }
+        return true;
+      },
+      200);
+  ASSERT_GE(ms_to_qs, 0);
+  EXPECT_LE(ms_to_qs, 20 + 2 + 40);  // watchdog + tick + ramp and plant lag
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 100), 0);
+}
+
+TEST(MotorBridgeSupervision, DriveWhoseHeartbeatStopsIsReportedAndTheOthersHold) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 50);
+  rig.emu.DropHeartbeat(2, true);
+  const double ms_lost = rig.RunUntil(
+      [](const MotorState& s) { return (s.status[2] & ms::kHeartbeatLost) != 0; }, 200);
+  ASSERT_GE(ms_lost, 0);
+  // Timeout 60 ms after the last heartbeat, which came at most 20 ms before the drop.
+  EXPECT_LE(ms_lost, 60 + 2 + 2);
+  EXPECT_GE(ms_lost, 60 - 20);
+  EXPECT_FALSE(rig.bridge.status().drives[2].heartbeat_ok);
+  rig.RunUntil([](const MotorState&) { return false; }, 100);
+  for (int i : {0, 1, 3}) {
+    EXPECT_TRUE(ms::Usable(rig.last.status[i])) << i;
+    EXPECT_NEAR(rig.last.velocity_rad_s[i], kSpeeds[i], 1.0) << i;
+  }
+  EXPECT_FALSE(ms::Usable(rig.last.status[2]));
+  rig.emu.DropHeartbeat(2, false);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return ms::Usable(s.status[2]); }, 100), 0);
+  EXPECT_EQ(rig.bridge.status().drives[2].heartbeat_losses, 1);
+}
+
+TEST(MotorBridgeSupervision, DriveFaultEmcyReachesStatusAndFaultResetRecovers) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.emu.InjectFault(1, canopen::emcy::kOverCurrent);
+  const MotorState s = rig.Step();
+  EXPECT_TRUE(s.status[1] & ms::kEmcy);
+  EXPECT_EQ(rig.bridge.status().drives[1].emcy_code, 0x2310);
+  ASSERT_GE(rig.RunUntil([](const MotorState& st) { return (st.status[1] & ms::kFault) != 0; }, 20),
+            0);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& st) { return rig.AllEnabled(st); }, 300), 0);
+  EXPECT_EQ(rig.bridge.status().drives[1].fault_resets, 1);
+  EXPECT_EQ(rig.bridge.status().drives[1].emcy_code, 0);  // error reset EMCY
+  EXPECT_FALSE(rig.last.status[1] & ms::kEmcy);
+}
+
+TEST(MotorBridgeSupervision, SilentPeerEpisodeIsRecovered) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.emu.GoSilent(rig.now_us, 300000);
+  ASSERT_GE(rig.RunUntil(
+                [](const MotorState& s) {
+                  for (int i = 0; i < 4; ++i) {
+                    if (!(s.status[i] & ms::kHeartbeatLost)) return false;
+                  }
+                  return true;
+                },
+                200),
+            0);
+  // Silent drives stop themselves: their consumer lost the bridge's heartbeat.
+  rig.RunUntil([](const MotorState&) { return false; }, 150);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(rig.emu.drive(i).state(), cia402::State::kFault) << i;
+    EXPECT_NEAR(rig.emu.plant().Read(i).velocity_rad_s, 0.0, 1.0) << i;
+  }
+  const double ms_back = rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 1000);
+  ASSERT_GE(ms_back, 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 50);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(rig.last.velocity_rad_s[i], kSpeeds[i], 1.0) << i;
+    EXPECT_EQ(rig.bridge.status().drives[i].fault_resets, 1) << i;
+  }
+}
+
+TEST(MotorBridgeSupervision, DrivesStopWithin100msWhenTheBridgeDies) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 50);
+  const double ms_stop = rig.RunUntil(
+      [&](const MotorState&) {
+        for (int i = 0; i < 4; ++i) {
+          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 1.0) return false;
+        }
+        return true;
+      },
+      300, /*bridge_alive=*/false);
+  ASSERT_GE(ms_stop, 0);
+  EXPECT_LE(ms_stop, 100.0);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rig.emu.drive(i).state(), cia402::State::kFault);
+}
+
+TEST(MotorBridgeSupervision, RebootedDriveIsSetUpAgain) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.tool_end->Send(canopen::MakeNmt(canopen::NmtCommand::kResetNode, rig.config.node_ids[3]));
+  rig.Step();
+  EXPECT_FALSE(rig.Step().status[3] & ms::kOperationEnabled);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 300), 0);
+  EXPECT_EQ(rig.bridge.status().drives[3].restarts, 1);
+  EXPECT_EQ(rig.emu.drive(3).od().Get(cia402::kModesOfOperation, 0), 9u);
+}
+
+TEST(MotorBridgeBus, BusOffErrorFrameIsRecoveredAndCounted) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.bridge_end->set_status({canopen::BusState::kBusOff, 256, 0});
+  rig.bridge_end->set_restart_works(false);
+  CanFrame err;
+  err.error = true;
+  err.id = 0x40;  // CAN_ERR_BUSOFF
+  err.dlc = 8;
+  rig.bridge_end->Inject(err);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(rig.Step().status[0] & ms::kBusError);
+  EXPECT_GE(rig.bridge_end->restarts(), 3);  // retried every tick while off
+  EXPECT_EQ(rig.bridge.status().bus_off_count, 0);
+  rig.bridge_end->set_restart_works(true);
+  rig.RunUntil([](const MotorState&) { return false; }, 10);
+  EXPECT_EQ(rig.bridge.status().bus_off_count, 1);
+  EXPECT_EQ(rig.bridge.status().error_frames, 1);
+  EXPECT_FALSE(rig.last.status[0] & ms::kBusError);
+  EXPECT_TRUE(rig.AllEnabled(rig.last));
+}
+
+TEST(MotorBridgeBus, FullTransmitQueueIsCountedNotWaitedOn) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.bridge_end->set_tx_full(true);
+  for (int k = 0; k < 5; ++k) rig.Step();
+  EXPECT_GE(rig.bridge.status().tx_dropped, 5 * 5);  // SYNC + 4 RPDO per tick
+  rig.bridge_end->set_tx_full(false);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 100), 0);
+}
+
+TEST(MotorBridgeBus, NonFiniteCommandIsRejected) {
+  Rig rig;
+  MotorCommand c;
+  c.velocity_rad_s = {1.0, NAN, 0.0, 0.0};
+  EXPECT_FALSE(rig.bridge.OnCommand(c, 0));
+  EXPECT_EQ(rig.bridge.commands_rejected(), 1);
+  EXPECT_FALSE(rig.bridge.CommandFresh(0));
+}
+
+}  // namespace
+}  // namespace occ::motor_bridge
