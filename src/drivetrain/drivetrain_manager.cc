@@ -78,7 +78,8 @@ SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoint& sp) {
     r.stale = true;
     return r;
   }
-  const double dt_s = last_setpoint_utime_ < 0
+  // The first set-point, and the first after a hold, start from rest: dt = 0.
+  const double dt_s = last_setpoint_utime_ < 0 || holding_
                           ? 0.0
                           : std::min(config_.max_step_s,
                                      1e-6 * static_cast<double>(sp.utime - last_setpoint_utime_));

@@ -10,9 +10,10 @@ struct ShaperLimits {
 };
 
 // Follows a target speed with |speed| <= max_speed, |accel| <= max_accel and
-// |d accel/dt| <= max_jerk. The acceleration is also bounded by sqrt(2 * jerk * |error|),
-// the largest one that can still be brought to zero by the time the error is zero, so
-// the output approaches the target without overshoot.
+// |d accel/dt| <= max_jerk. The acceleration is also bounded by the largest one that can
+// still be brought to zero by the time the error is zero, so after a step from rest the
+// output approaches the target without overshoot. A target that changes against the
+// current acceleration can overshoot: the jerk limit wins over the target.
 class SetpointShaper {
  public:
   explicit SetpointShaper(const ShaperLimits& limits) : limits_(limits) {}

@@ -1,0 +1,192 @@
+// Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering.
+#include "drivetrain/drivetrain_manager.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/config.h"
+
+namespace occ::drivetrain {
+namespace {
+
+constexpr int64_t kTickUs = 2000;
+constexpr double kDt = 2e-3;
+
+TEST(SetpointShaper, StepIsLimitedInAccelerationAndJerkAndLandsWithoutOvershoot) {
+  const ShaperLimits lim{0.1, 0.5, 50.0};
+  SetpointShaper s(lim);
+  std::vector<double> v{0.0};
+  for (int i = 0; i < 200; ++i) v.push_back(s.Step(0.02, kDt));
+  double prev_a = 0.0;
+  for (size_t i = 1; i < v.size(); ++i) {
+    const double a = (v[i] - v[i - 1]) / kDt;
+    EXPECT_LE(std::abs(a), lim.max_accel_m_s2 + 1e-9) << i;
+    EXPECT_LE(std::abs(a - prev_a), lim.max_jerk_m_s3 * kDt + 1e-9) << i;
+    EXPECT_LE(v[i], 0.02 + 1e-15) << i;
+    prev_a = a;
+  }
+  EXPECT_DOUBLE_EQ(v.back(), 0.02);
+  // Jerk-limited: the first step moves by at most j*dt^2.
+  EXPECT_NEAR(v[1], lim.max_jerk_m_s3 * kDt * kDt, 1e-15);
+}
+
+TEST(SetpointShaper, LargeStepReachesTheAccelerationLimit) {
+  const ShaperLimits lim{0.1, 0.5, 50.0};
+  SetpointShaper s(lim);
+  double prev = 0.0;
+  double max_a = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double v = s.Step(0.1, kDt);
+    max_a = std::max(max_a, (v - prev) / kDt);
+    prev = v;
+  }
+  EXPECT_NEAR(max_a, lim.max_accel_m_s2, 1e-9);
+  EXPECT_DOUBLE_EQ(prev, 0.1);
+}
+
+TEST(SetpointShaper, SpeedIsClampedToTheLimit) {
+  SetpointShaper s({0.05, 100.0, 1e5});
+  double v = 0.0;
+  for (int i = 0; i < 100; ++i) v = s.Step(-1.0, kDt);
+  EXPECT_DOUBLE_EQ(v, -0.05);
+}
+
+DrivetrainConfig Config() {
+  DrivetrainConfig c;
+  c.limits = {0.1, 0.5, 50.0};
+  c.setpoint_timeout_s = 0.020;
+  return c;
+}
+
+MotorState Tick(int64_t k) {
+  MotorState m;
+  m.seq = k;
+  m.utime = 5000000 + k * kTickUs;
+  m.status.fill(1);
+  return m;
+}
+
+WheelSetpoint Setpoint(int64_t k, double speed, bool enable = true) {
+  WheelSetpoint s;
+  s.seq = k;
+  s.utime = 5000000 + k * kTickUs;
+  s.speed_m_s.fill(speed);
+  s.enable = enable;
+  return s;
+}
+
+TEST(DrivetrainManager, ForwardSetpointBecomesMirroredMotorCommandsWithTheSetpointsSeq) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  SetpointResult r;
+  for (int64_t k = 0; k < 100; ++k) {
+    dm.OnMotorState(Tick(k));
+    r = dm.OnSetpoint(Setpoint(k, 0.02));
+    ASSERT_TRUE(r.command);
+    EXPECT_EQ(r.command->seq, k);
+    EXPECT_EQ(r.command->utime, Tick(k).utime);
+  }
+  const double motor = 0.02 / 0.03 * 264.0;
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontLeft], motor, 1e-9);
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontRight], -motor, 1e-9);
+  EXPECT_NEAR(r.command->velocity_rad_s[kRearRight], -motor, 1e-9);
+  EXPECT_NEAR(r.command->velocity_rad_s[kRearLeft], motor, 1e-9);
+  EXPECT_TRUE(r.command->enable);
+}
+
+TEST(DrivetrainManager, HoldsBeforeTheFirstSetpointAfterTheTimeout) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  EXPECT_FALSE(dm.OnMotorState(Tick(0)).hold_command);
+  EXPECT_FALSE(dm.OnMotorState(Tick(10)).hold_command);  // exactly 20 ms
+  const TickResult r = dm.OnMotorState(Tick(11));
+  ASSERT_TRUE(r.hold_command);
+  EXPECT_EQ(r.hold_command->seq, 11);
+  EXPECT_FALSE(r.hold_command->enable);
+}
+
+TEST(DrivetrainManager, StaleSetpointHoldsZeroWithinTimeoutPlusOneTickAndReleases) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  int64_t k = 0;
+  for (; k < 100; ++k) {
+    ASSERT_FALSE(dm.OnMotorState(Tick(k)).hold_command) << k;
+    dm.OnSetpoint(Setpoint(k, 0.02));
+  }
+  // Set-points stop after tick 99: ticks up to 99 + 10 (20 ms) are fine, the next holds.
+  for (; k <= 109; ++k) EXPECT_FALSE(dm.OnMotorState(Tick(k)).hold_command) << k;
+  TickResult r = dm.OnMotorState(Tick(k++));
+  ASSERT_TRUE(r.hold_command);
+  EXPECT_EQ(r.event, HoldEvent::kEntered);
+  for (double v : r.hold_command->velocity_rad_s) EXPECT_EQ(v, 0.0);
+  r = dm.OnMotorState(Tick(k++));
+  ASSERT_TRUE(r.hold_command);
+  EXPECT_EQ(r.event, HoldEvent::kNone);  // one log line per transition
+  EXPECT_TRUE(dm.holding());
+  // A fresh set-point releases the hold and ramps up from zero (jerk limit).
+  const SetpointResult s = dm.OnSetpoint(Setpoint(k - 1, 0.02));
+  ASSERT_TRUE(s.command);
+  EXPECT_EQ(s.event, HoldEvent::kLeft);
+  EXPECT_LT(std::abs(s.command->velocity_rad_s[0]), 0.02 / 0.03 * 264.0 * 0.01);
+  EXPECT_FALSE(dm.holding());
+}
+
+TEST(DrivetrainManager, SetpointOlderThanTimeoutAtNewestTickIsIgnoredAsStale) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  dm.OnMotorState(Tick(20));
+  const SetpointResult r = dm.OnSetpoint(Setpoint(5, 0.02));  // 30 ms old
+  EXPECT_FALSE(r.command);
+  EXPECT_TRUE(r.stale);
+}
+
+TEST(DrivetrainManager, NonFiniteOrRepeatedSetpointIsRejected) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  dm.OnMotorState(Tick(0));
+  WheelSetpoint bad = Setpoint(0, 0.02);
+  bad.speed_m_s[2] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(dm.OnSetpoint(bad).command);
+  EXPECT_TRUE(dm.OnSetpoint(Setpoint(1, 0.02)).command);
+  EXPECT_FALSE(dm.OnSetpoint(Setpoint(1, 0.02)).command);
+  EXPECT_FALSE(dm.OnSetpoint(Setpoint(0, 0.02)).command);
+}
+
+TEST(DrivetrainManager, DisabledSetpointRampsToZeroThenDisablesTheDrives) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  int64_t k = 0;
+  for (; k < 100; ++k) {
+    dm.OnMotorState(Tick(k));
+    dm.OnSetpoint(Setpoint(k, 0.02));
+  }
+  SetpointResult r;
+  dm.OnMotorState(Tick(k));
+  r = dm.OnSetpoint(Setpoint(k++, 0.02, false));
+  EXPECT_TRUE(r.command->enable);
+  EXPECT_GT(r.command->velocity_rad_s[0], 0.0);
+  for (; k < 200; ++k) {
+    dm.OnMotorState(Tick(k));
+    r = dm.OnSetpoint(Setpoint(k, 0.02, false));
+  }
+  EXPECT_EQ(r.command->velocity_rad_s[0], 0.0);
+  EXPECT_FALSE(r.command->enable);
+}
+
+TEST(DrivetrainConfig, ShippedConfigLoads) {
+  const DrivetrainConfig c = LoadDrivetrainConfig("config/drivetrain.yaml");
+  EXPECT_DOUBLE_EQ(c.setpoint_timeout_s, 0.020);
+  EXPECT_EQ(c.status.required, 0x1u);
+  EXPECT_EQ(c.status.fault, 0x106u);
+}
+
+TEST(DrivetrainConfig, ZeroJerkLimitIsRejectedNamingTheKey) {
+  try {
+    ParseDrivetrainConfig(
+        "max_speed_m_s: 0.1\nmax_accel_m_s2: 0.5\nmax_jerk_m_s3: 0\nsetpoint_timeout_s: 0.02\n",
+        "dt.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dt.yaml: max_jerk_m_s3"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace occ::drivetrain

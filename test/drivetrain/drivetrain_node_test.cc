@@ -1,0 +1,120 @@
+// Drivetrain wiring on memq://: wheel state per motor tick (same seq/utime), motor
+// commands per set-point (the set-point's seq/utime), hold commands on stale ticks.
+#include "drivetrain/drivetrain_node.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "occ/motor_cmd_t.hpp"
+#include "occ/wheel_state_t.hpp"
+
+namespace occ::drivetrain {
+namespace {
+
+class DrivetrainNodeTest : public ::testing::Test {
+ protected:
+  DrivetrainNodeTest()
+      : lcm_("memq://"), node_(lcm_, Config(), ModelFromRobot(RobotConfig{}), channel::kWheelPlan) {
+    Subscribe<wheel_state_t>(lcm_, channel::kWheelState, 1000,
+                             [this](const wheel_state_t& m) { wheels_.push_back(m); });
+    Subscribe<motor_cmd_t>(lcm_, channel::kMotorCmd, 1000,
+                           [this](const motor_cmd_t& m) { cmds_.push_back(m); });
+  }
+  static DrivetrainConfig Config() {
+    DrivetrainConfig c;
+    c.limits = {0.1, 100.0, 1e6};  // effectively unlimited: check the plumbing
+    return c;
+  }
+  void Pump() {
+    while (lcm_.handleTimeout(0) > 0) {
+    }
+  }
+  static int64_t Utime(int64_t seq) { return 1000000 + seq * 2000; }
+  void MotorTick(int64_t seq, double motor_velocity = 0.0, int32_t status = 1) {
+    motor_state_t m{};
+    m.seq = seq;
+    m.utime = Utime(seq);
+    for (int i = 0; i < 4; ++i) {
+      m.velocity_rad_s[i] = motor_velocity * (IsLeft(i) ? 1.0 : -1.0);
+      m.status[i] = status;
+    }
+    lcm_.publish(channel::kMotorState, &m);
+    Pump();
+  }
+  void Plan(int64_t seq, double speed) {
+    wheel_speeds_t s{};
+    s.seq = seq;
+    s.utime = Utime(seq);
+    s.stage = "plan";
+    for (double& v : s.speed_m_s) v = speed;
+    s.enable = true;
+    lcm_.publish(channel::kWheelPlan, &s);
+    Pump();
+  }
+
+  lcm::LCM lcm_;
+  DrivetrainNode node_;
+  std::vector<wheel_state_t> wheels_;
+  std::vector<motor_cmd_t> cmds_;
+};
+
+TEST_F(DrivetrainNodeTest, MotorTickBecomesForwardWheelStateWithTheSameSeqAndUtime) {
+  MotorTick(7, 88.0);  // mirrored motors: right ones report -88 rad/s
+  ASSERT_EQ(wheels_.size(), 1u);
+  EXPECT_EQ(wheels_[0].seq, 7);
+  EXPECT_EQ(wheels_[0].utime, Utime(7));
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(wheels_[0].valid[i]);
+    EXPECT_NEAR(wheels_[0].speed_m_s[i], 0.01, 1e-12);
+  }
+}
+
+TEST_F(DrivetrainNodeTest, SetpointBecomesMotorCommandWithTheSetpointsSeq) {
+  MotorTick(1);
+  Plan(1, 0.0);
+  MotorTick(2);
+  Plan(2, 0.02);
+  ASSERT_EQ(cmds_.size(), 2u);
+  EXPECT_EQ(cmds_[1].seq, 2);
+  EXPECT_EQ(cmds_[1].utime, Utime(2));
+  EXPECT_GT(cmds_[1].velocity_rad_s[kFrontLeft], 0.0);
+  EXPECT_LT(cmds_[1].velocity_rad_s[kFrontRight], 0.0);
+}
+
+TEST_F(DrivetrainNodeTest, SetpointSourceDyingHoldsWithinTimeoutPlusOneTick) {
+  int64_t seq = 1;
+  for (; seq <= 50; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  const size_t before = cmds_.size();
+  const int64_t last_plan_utime = Utime(seq - 1);
+  for (; seq <= 80; ++seq) MotorTick(seq);
+  ASSERT_GT(cmds_.size(), before);
+  const motor_cmd_t& hold = cmds_[before];
+  EXPECT_FALSE(hold.enable);
+  for (double v : hold.velocity_rad_s) EXPECT_EQ(v, 0.0);
+  // First hold command: after the 20 ms timeout, within one more 2 ms tick.
+  EXPECT_GT(hold.utime - last_plan_utime, 20000);
+  EXPECT_LE(hold.utime - last_plan_utime, 20000 + 2000);
+  EXPECT_EQ(node_.counters().state, "hold");
+  EXPECT_GT(node_.counters().stale, 0);
+}
+
+TEST_F(DrivetrainNodeTest, FaultedMotorsAreInvalidAndCounted) {
+  MotorTick(1, 10.0, 1 | 2);  // enabled + fault
+  ASSERT_EQ(wheels_.size(), 1u);
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(wheels_[0].valid[i]);
+  EXPECT_EQ(node_.counters().rejected, 4);
+}
+
+TEST_F(DrivetrainNodeTest, SkippedTicksAreCountedAsDropped) {
+  MotorTick(1);
+  MotorTick(5);
+  EXPECT_EQ(node_.counters().dropped, 3);
+}
+
+}  // namespace
+}  // namespace occ::drivetrain
