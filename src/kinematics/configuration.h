@@ -12,10 +12,15 @@ namespace occ::kin {
 struct Configuration {
   double s_front_m = 0.0;
   double s_rear_m = 0.0;
-  double pitch_rad = 0.0;        // body angle: direction rear -> front wheel centre, from +x
+  double pitch_rad = 0.0;        // body angle: direction rear -> front wheel centre, from +x,
+                                 // unwrapped (continuous along the table, may leave [-pi, pi])
   double q_centre = 1.0;         // ds_rear / ds_front (thesis' ratio)
   double q_motor = 1.0;          // (ds_rear/r + dθ) / (ds_front/r + dθ): body-mounted encoders
   double dpitch_ds_front = 0.0;  // dθ/ds_front [rad/m]
+  // Motor (encoder) angles, wheel relative to body, up to a constant: s/r + θ for the
+  // front and the rear wheel. Differences between rows are what the encoders measure.
+  double motor_front_rad = 0.0;
+  double motor_rear_rad = 0.0;
 };
 
 // A table of configurations along s_front at a fixed step, followed continuously
@@ -31,15 +36,19 @@ class ConfigurationTable {
                                   double s_begin_m, double s_end_m);
 
   // Linear interpolation inside the table; outside it, the straight-plate values.
+  // O(1): the row index follows from the fixed step.
   Configuration At(double s_front_m) const;
   // Inverse: the front position whose rear position is s_rear (monotonic table).
   double FrontForRear(double s_rear_m) const;
   const std::vector<Configuration>& rows() const { return rows_; }
   double step_m() const { return step_m_; }
+  double wheel_radius_m() const { return radius_m_; }
 
  private:
   std::vector<Configuration> rows_;
   double step_m_ = 0.0;
+  double radius_m_ = 0.0;
+  bool rear_monotonic_ = true;
 };
 
 }  // namespace occ::kin

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,7 +19,7 @@ class ProfileError : public std::runtime_error {
 };
 
 struct Profile {
-  std::string name;                     // the SPEC it came from, e.g. "concave:90"
+  std::string name;                      // the SPEC it came from, e.g. "concave:90"
   std::vector<Eigen::Vector2d> corners;  // plate corner points in travel order [m]
 };
 
@@ -34,9 +33,9 @@ struct PathPiece {
   bool is_arc = false;
   double s_begin_m = 0.0;  // arc length where the piece begins
   double length_m = 0.0;
-  Eigen::Vector2d start;   // line: start point; arc: centre of the circle (the corner)
-  Eigen::Vector2d dir;     // line: unit direction; arc: unit vector centre -> start point
-  double turn_rad = 0.0;   // arc: signed angle swept (negative = clockwise, convex)
+  Eigen::Vector2d start;  // line: start point; arc: centre of the circle (the corner)
+  Eigen::Vector2d dir;    // line: unit direction; arc: unit vector centre -> start point
+  double turn_rad = 0.0;  // arc: signed angle swept (negative = clockwise, convex)
 };
 
 // The curve traced by a wheel centre at distance r from the steel: lines along the
@@ -49,14 +48,25 @@ class OffsetPath {
 
   Eigen::Vector2d Point(double s_m) const;    // extrapolates straight past both ends
   Eigen::Vector2d Tangent(double s_m) const;  // unit travel direction
-  Eigen::Vector2d Normal(double s_m) const;   // unit surface normal at the contact (away from steel)
-  double s_min_m() const;                     // start of the path (first plate's start)
-  double s_max_m() const;                     // end of the path
-  double s_last_feature_m() const;            // where the last corner feature ends
+  Eigen::Vector2d Normal(double s_m) const;  // unit surface normal at the contact (away from steel)
+  double s_min_m() const;                    // start of the path (first plate's start)
+  double s_max_m() const;                    // end of the path
+  double s_last_feature_m() const;           // where the last corner feature ends
   const std::vector<PathPiece>& pieces() const { return pieces_; }
   double radius_m() const { return radius_m_; }
+  const std::string& name() const { return name_; }  // the profile's name (for messages)
+
+  // Point and unit tangent at s in one call. `piece_hint` (may be null) is the index
+  // of the piece found last time: callers that move along the path in small steps
+  // pass the same int every call and get O(1) look-ups. At a junction of two pieces
+  // the later piece is used (the forward tangent).
+  void Evaluate(double s_m, int* piece_hint, Eigen::Vector2d* point,
+                Eigen::Vector2d* tangent) const;
 
  private:
+  int PieceIndex(double s_m, int* piece_hint) const;  // -1 before the path, size() after
+
+  std::string name_;
   std::vector<PathPiece> pieces_;
   double radius_m_ = 0.0;
   double s_last_feature_m_ = 0.0;
