@@ -1,0 +1,3 @@
+# Tools that read recorded runs.
+occ_library(occ_run_measures SOURCES run_measures.cc DEPS occ_common occ_sim_physics occ_kinematics)
+occ_executable(occ_measure SOURCES measure_main.cc DEPS occ_run_measures CLI11::CLI11)

@@ -1,0 +1,225 @@
+#include "tools/run_measures.h"
+
+#include <cmath>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "kinematics/profile.h"
+#include "occ/motor_cmd_t.hpp"
+#include "occ/motor_state_t.hpp"
+#include "occ/sim_truth_t.hpp"
+#include "occ/wheel_state_t.hpp"
+#include "sim/physics/track.h"
+
+namespace occ::tools {
+namespace {
+
+struct Tick {
+  bool has_wheel = false, has_truth = false, has_cmd = false;
+  occ::wheel_state_t wheel;
+  occ::sim_truth_t truth;
+  occ::motor_cmd_t cmd;
+};
+
+template <class Msg>
+bool Decode(const lcm::LogEvent& ev, Msg* msg) {
+  return msg->decode(ev.data, 0, ev.datalen) == ev.datalen;
+}
+
+// Signed turn of the path over [begin, end]: kinks (left turn = concave, > 0) and arcs
+// (convex, < 0).
+double TurnWithin(const kin::OffsetPath& path, double begin, double end) {
+  double turn = 0.0;
+  const auto& pieces = path.pieces();
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const kin::PathPiece& p = pieces[i];
+    const double s = p.s_begin_m;
+    if (s < begin - 1e-9 || s > end + 1e-9) continue;
+    if (p.is_arc) {
+      turn += p.turn_rad;
+    } else if (i > 0 && !pieces[i - 1].is_arc) {
+      const Eigen::Vector2d& d0 = pieces[i - 1].dir;
+      turn += std::atan2(d0.x() * p.dir.y() - d0.y() * p.dir.x(), d0.dot(p.dir));
+    }
+  }
+  return turn;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void ReadLog(const std::string& file, std::map<int64_t, Tick>* ticks,
+             std::vector<occ::motor_state_t>* states) {
+  lcm::LogFile log(file, "r");
+  if (!log.good()) throw std::runtime_error(file + ": cannot open log");
+  while (true) {
+    const long offset = std::ftell(log.getFilePtr());
+    const lcm::LogEvent* ev = log.readNextEvent();
+    if (ev == nullptr) break;
+    const std::string& ch = ev->channel;
+    bool ok = true;
+    if (ch == "OCC_WHEEL_STATE") {
+      occ::wheel_state_t m;
+      ok = Decode(*ev, &m);
+      if (ok && !(*ticks)[m.seq].has_wheel) {
+        (*ticks)[m.seq].wheel = m;
+        (*ticks)[m.seq].has_wheel = true;
+      }
+    } else if (ch == "OCC_SIM_TRUTH") {
+      occ::sim_truth_t m;
+      ok = Decode(*ev, &m);
+      if (ok) (*ticks)[m.seq].truth = m, (*ticks)[m.seq].has_truth = true;
+    } else if (ch == "OCC_MOTOR_CMD") {
+      occ::motor_cmd_t m;
+      ok = Decode(*ev, &m);
+      if (ok) (*ticks)[m.seq].cmd = m, (*ticks)[m.seq].has_cmd = true;
+    } else if (ch == "OCC_MOTOR_STATE") {
+      occ::motor_state_t m;
+      ok = Decode(*ev, &m);
+      if (ok) states->push_back(m);
+    }
+    if (!ok) {
+      throw std::runtime_error(file + ": channel " + ch + " at byte offset " +
+                               std::to_string(offset) + " does not decode as its type");
+    }
+  }
+}
+
+}  // namespace
+
+RunReport MeasureRun(const std::string& log, const std::string& track_file,
+                     const RobotConfig& robot) {
+  RunReport report;
+  report.log_file = log;
+  report.track_file = track_file;
+  const sim::Track track = sim::LoadTrack(track_file);
+  const kin::OffsetPath path(kin::ProfileFromSpec(track.spec), robot.geometry.wheel_radius_m);
+
+  std::map<int64_t, Tick> ticks;
+  std::vector<occ::motor_state_t> states;
+  ReadLog(log, &ticks, &states);
+  if (states.size() < 2)
+    throw std::runtime_error(log + ": fewer than two OCC_MOTOR_STATE messages");
+
+  std::vector<sim::MeasureSample> samples;
+  std::vector<std::array<double, 4>> spring, cmd_speed, meas_speed;
+  const double r = robot.geometry.wheel_radius_m;
+  for (const auto& [seq, t] : ticks) {
+    if (!t.has_wheel || !t.has_truth) continue;
+    sim::MeasureSample s;
+    s.time_s = t.truth.utime * 1e-6;
+    for (int m = 0; m < 4; ++m) s.wheel_torque_nm[m] = t.wheel.torque_nm[m];
+    s.s_lead_m = t.truth.s_front_m;
+    s.s_trail_m = t.truth.s_rear_m;
+    samples.push_back(s);
+    std::array<double, 4> sp{}, cs{}, ms{};
+    for (int m = 0; m < 4; ++m) {
+      sp[m] = t.truth.spring_torque_nm[m];
+      ms[m] = t.wheel.speed_m_s[m];
+      cs[m] =
+          t.has_cmd ? robot.motor_sign[m] * t.cmd.velocity_rad_s[m] / robot.gear_ratio * r : NAN;
+    }
+    spring.push_back(sp);
+    cmd_speed.push_back(cs);
+    meas_speed.push_back(ms);
+  }
+  if (samples.empty()) {
+    throw std::runtime_error(log + ": no tick has both OCC_WHEEL_STATE and OCC_SIM_TRUTH");
+  }
+  report.ticks = static_cast<int64_t>(samples.size());
+  report.sim_time_s = samples.back().time_s - samples.front().time_s;
+  const auto& first_truth = ticks.begin()->second.truth;
+  const auto& last_truth = ticks.rbegin()->second.truth;
+  report.distance_m = last_truth.path_length_m - first_truth.path_length_m;
+
+  std::array<double, 4> travel{};
+  for (int m = 0; m < 4; ++m) {
+    travel[m] =
+        robot.motor_sign[m] * (states.back().position_rad[m] - states.front().position_rad[m]);
+  }
+  report.slip = sim::Slip(travel, robot.gear_ratio, r, report.distance_m);
+
+  for (const sim::EdgeSpan& span : sim::CornerEdges(path, robot.geometry.wheel_distance_m)) {
+    EdgeReport e;
+    e.begin_s_m = span.begin_s_m;
+    e.end_s_m = span.end_s_m;
+    const double turn_deg = TurnWithin(path, span.begin_s_m, span.end_s_m) * 180.0 / M_PI;
+    e.gamma_deg = 180.0 - turn_deg;
+    e.kind = turn_deg > 0 ? "concave" : "convex";
+    const auto measured = sim::MeasureEdge(samples, {span.begin_s_m, span.end_s_m});
+    if (measured) {
+      e.measured = true;
+      e.torque = *measured;
+      // Ground truth beside it: the same window and baseline on the spring torques.
+      std::array<std::vector<double>, 4> base;
+      const double baseline_start = span.begin_s_m - sim::kEdgeMargin_m - sim::kBaselineTravel_m;
+      for (size_t k = 0; k < measured->window_begin; ++k) {
+        if (samples[k].s_lead_m < baseline_start) continue;
+        for (int m = 0; m < 4; ++m) base[m].push_back(std::abs(spring[k][m]));
+      }
+      double sq_front = 0, sq_rear = 0;
+      int n = 0;
+      for (size_t k = measured->window_begin; k < measured->window_end; ++k) {
+        for (int m = 0; m < 4; ++m) {
+          e.spring_abs_peak_nm = std::max(e.spring_abs_peak_nm, std::abs(spring[k][m]));
+          e.spring_peak_nm = std::max(e.spring_peak_nm, std::abs(spring[k][m]) - Median(base[m]));
+        }
+        const double cf = 0.5 * (cmd_speed[k][0] + cmd_speed[k][1]);
+        const double cr = 0.5 * (cmd_speed[k][2] + cmd_speed[k][3]);
+        const double mf = 0.5 * (meas_speed[k][0] + meas_speed[k][1]);
+        const double mr = 0.5 * (meas_speed[k][2] + meas_speed[k][3]);
+        // Relative error where the command is meaningful (a stopped motor has none).
+        if (std::isfinite(cf) && std::abs(cf) > 1e-5 && std::isfinite(cr) && std::abs(cr) > 1e-5) {
+          sq_front += std::pow((cf - mf) / cf, 2);
+          sq_rear += std::pow((cr - mr) / cr, 2);
+          ++n;
+        }
+      }
+      if (n > 0) {
+        e.speed_error_front = std::sqrt(sq_front / n);
+        e.speed_error_rear = std::sqrt(sq_rear / n);
+      }
+    }
+    report.edges.push_back(e);
+  }
+  return report;
+}
+
+std::string ToJson(const RunReport& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "{\n  \"log\": \"" << r.log_file << "\",\n  \"track\": \"" << r.track_file << "\",\n"
+    << "  \"ticks\": " << r.ticks << ",\n  \"sim_time_s\": " << r.sim_time_s
+    << ",\n  \"distance_m\": " << r.distance_m << ",\n  \"slip_percent\": " << 100.0 * r.slip
+    << ",\n  \"edges\": [";
+  for (size_t i = 0; i < r.edges.size(); ++i) {
+    const EdgeReport& e = r.edges[i];
+    o << (i ? "," : "") << "\n    {\"kind\": \"" << e.kind << "\", \"gamma_deg\": " << e.gamma_deg
+      << ", \"begin_s_m\": " << e.begin_s_m << ", \"end_s_m\": " << e.end_s_m
+      << ", \"measured\": " << (e.measured ? "true" : "false");
+    if (e.measured) {
+      o << ", \"window_begin_time_s\": " << e.torque.window_begin_time_s
+        << ", \"window_end_time_s\": " << e.torque.window_end_time_s
+        << ", \"peak_torque_nm\": " << e.torque.edge_peak_nm
+        << ", \"abs_peak_torque_nm\": " << e.torque.peak_abs_nm
+        << ", \"peak_motor\": " << e.torque.peak_motor
+        << ", \"fight_torque_nm\": " << e.torque.fight_nm
+        << ", \"fight_abs_torque_nm\": " << e.torque.fight_abs_nm
+        << ", \"common_torque_nm\": " << e.torque.common_nm
+        << ", \"spring_peak_torque_nm\": " << e.spring_peak_nm
+        << ", \"spring_abs_peak_torque_nm\": " << e.spring_abs_peak_nm
+        << ", \"speed_error_front_percent\": " << 100.0 * e.speed_error_front
+        << ", \"speed_error_rear_percent\": " << 100.0 * e.speed_error_rear;
+    }
+    o << "}";
+  }
+  o << "\n  ]\n}\n";
+  return o.str();
+}
+
+}  // namespace occ::tools

@@ -1,0 +1,42 @@
+// The measures of DESIGN.md §8 for one recorded simulator run (an LCM log), using the
+// same code as the simulator's tests (sim/physics/measures.h): edge peaks, front/rear
+// fight, common-mode part, spring-torque ground truth, slip and speed accuracy.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/robot_config.h"
+#include "sim/physics/measures.h"
+
+namespace occ::tools {
+
+struct EdgeReport {
+  std::string kind;        // "concave" or "convex" (by the edge's total turn)
+  double gamma_deg = 0.0;  // interior angle: 180° − total turn of the path
+  double begin_s_m = 0.0, end_s_m = 0.0;
+  bool measured = false;        // false: the run does not cover the window and its baseline
+  sim::EdgeMeasures torque;     // from the motor controllers' currents (the measure)
+  double spring_peak_nm = 0.0;  // ground truth: max |spring torque| − baseline median
+  double spring_abs_peak_nm = 0.0;
+  double speed_error_front = 0.0;  // RMS relative speed error over the window
+  double speed_error_rear = 0.0;
+};
+
+struct RunReport {
+  std::string log_file, track_file;
+  int64_t ticks = 0;
+  double sim_time_s = 0.0;
+  double distance_m = 0.0;  // ground-truth wheel-centre path
+  double slip = 0.0;        // Table D.1 method, fraction
+  std::vector<EdgeReport> edges;
+};
+
+// Reads `log` (OCC_WHEEL_STATE, OCC_SIM_TRUTH, OCC_MOTOR_STATE, OCC_MOTOR_CMD) and the
+// track it ran on. Throws std::runtime_error naming the file (and byte offset) on a
+// missing or corrupt log, a missing channel, or a bad track.
+RunReport MeasureRun(const std::string& log, const std::string& track, const RobotConfig& robot);
+
+std::string ToJson(const RunReport& report);
+
+}  // namespace occ::tools
