@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""occ report: plots and summary tables from recorded simulator runs.
+
+For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlog):
+  - the DESIGN.md §8 measures, computed by occ_measure (the same C++ code the tests use);
+  - torques.png: wheel torques of the four motors over time, edge windows shaded
+    (like the thesis' Figures D.5-D.7), with the simulator's spring torques beside them;
+  - ratio.png: measured rear/front wheel speed ratio over the leading wheel's travel,
+    against the motor ratio q_m and the centre ratio q_c of the profile (Figures 3.3, D.8);
+  - status.png: feedforward and feedback status over time.
+Then summary.json and summary.md over all runs, with reductions against the run named
+by --baseline (default "uncontrolled").
+
+Usage: ./occ report RUN_DIR... [--out DIR] [--baseline NAME]
+"""
+import argparse
+import csv
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import occlog  # noqa: E402
+
+
+def find_track(run_info):
+    for argv in run_info["nodes"].values():
+        if Path(argv[0]).name == "occ_sim" and "--track" in argv:
+            return argv[argv.index("--track") + 1]
+    raise ValueError("run.json has no occ_sim node with --track")
+
+
+def measure(run_dir, track, build):
+    out = run_dir / "measures.json"
+    cmd = [str(Path(build) / "bin" / "occ_measure"), "--log", str(run_dir / "run.lcmlog"),
+           "--track", track, "--out", str(out)]
+    subprocess.run(cmd, check=True)
+    return json.loads(out.read_text())
+
+
+def load_series(log, build):
+    """Per-tick arrays joined by seq."""
+    wheel, truth, ff, fb = {}, {}, {}, {}
+    want = {"OCC_WHEEL_STATE", "OCC_SIM_TRUTH", "OCC_FF_STATUS", "OCC_FB_STATUS"}
+    for channel, _, m in occlog.read_log(log, build, want):
+        target = {"OCC_WHEEL_STATE": wheel, "OCC_SIM_TRUTH": truth,
+                  "OCC_FF_STATUS": ff, "OCC_FB_STATUS": fb}[channel]
+        target.setdefault(m.seq, m)
+    seqs = sorted(set(wheel) & set(truth))
+    return seqs, wheel, truth, ff, fb
+
+
+def profile_ratios(track_file, build):
+    import yaml
+    spec = yaml.safe_load(Path(track_file).read_text())["spec"]
+    out = subprocess.run([str(Path(build) / "bin" / "occ_kinematics"), "--profile", spec,
+                          "--step-mm", "0.5", "--csv"], capture_output=True, text=True)
+    if out.returncode != 0:
+        return None
+    rows = list(csv.DictReader(io.StringIO(out.stdout)))
+    return ([float(r["s_front_mm"]) for r in rows], [float(r["q_motor"]) for r in rows],
+            [float(r["q_centre"]) for r in rows])
+
+
+def plot_run(name, run_dir, measures, track, build):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    seqs, wheel, truth, ff, fb = load_series(run_dir / "run.lcmlog", build)
+    t = [truth[s].utime * 1e-6 for s in seqs]
+    labels = ["FL", "FR", "RR", "RL"]
+    fig, ax = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    for m in range(4):
+        ax[0].plot(t, [wheel[s].torque_nm[m] for s in seqs], lw=0.8, label=labels[m])
+        ax[1].plot(t, [truth[s].spring_torque_nm[m] for s in seqs], lw=0.8, label=labels[m])
+    for e in measures["edges"]:
+        if e["measured"]:
+            for a in ax:
+                a.axvspan(e["window_begin_time_s"], e["window_end_time_s"], color="0.85", zorder=0)
+            ax[0].text(e["window_begin_time_s"], ax[0].get_ylim()[1] * 0.9,
+                       f"{e['kind']} {e['gamma_deg']:.0f}°", fontsize=8)
+    ax[0].set_ylabel("wheel torque from current [N m]")
+    ax[1].set_ylabel("spring torque (truth) [N m]")
+    ax[1].set_xlabel("time [s]")
+    ax[0].legend(ncol=4, fontsize=8)
+    ax[0].set_title(f"{name}: wheel torques, edge windows shaded")
+    fig.tight_layout()
+    fig.savefig(run_dir / "torques.png", dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(10, 4))
+    s_mm, ratio = [], []
+    for s in seqs:
+        front = 0.5 * (wheel[s].speed_m_s[0] + wheel[s].speed_m_s[1])
+        rear = 0.5 * (wheel[s].speed_m_s[2] + wheel[s].speed_m_s[3])
+        if abs(front) > 1e-4:
+            s_mm.append(truth[s].s_front_m * 1e3)
+            ratio.append(rear / front)
+    ax.plot(s_mm, ratio, lw=0.8, label="measured rear/front wheel speed")
+    q = profile_ratios(track, build)
+    if q:
+        ax.plot(q[0], q[1], "--", label="q_motor (profile)")
+        ax.plot(q[0], q[2], ":", label="q_centre (thesis)")
+    ax.set_ylim(-0.5, 3.5)
+    ax.set_xlabel("leading wheel travel s_front [mm]")
+    ax.set_ylabel("rear / front ratio")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{name}: speed ratio over travel")
+    fig.tight_layout()
+    fig.savefig(run_dir / "ratio.png", dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+    if ff:
+        ks = sorted(ff)
+        ax[0].plot([ff[k].utime * 1e-6 for k in ks], [ff[k].q_motor for k in ks], lw=0.8)
+    ax[0].set_ylabel("feedforward q_motor")
+    if fb:
+        ks = sorted(fb)
+        ax[1].plot([fb[k].utime * 1e-6 for k in ks], [fb[k].correction_m_s * 1e3 for k in ks], lw=0.8)
+    ax[1].set_ylabel("feedback correction [mm/s]")
+    ax[1].set_xlabel("time [s]")
+    fig.tight_layout()
+    fig.savefig(run_dir / "status.png", dpi=110)
+    plt.close(fig)
+
+
+def summarise(runs, baseline):
+    base = runs.get(baseline)
+    modes = {}
+    for name, m in runs.items():
+        edges = []
+        for i, e in enumerate(m["edges"]):
+            if not e["measured"]:
+                continue
+            out = {k: e[k] for k in ("kind", "gamma_deg", "peak_torque_nm", "abs_peak_torque_nm",
+                                     "fight_torque_nm", "common_torque_nm",
+                                     "spring_peak_torque_nm")}
+            out["reduction_percent"] = None
+            out["fight_reduction_percent"] = None
+            if base and i < len(base["edges"]) and base["edges"][i]["measured"]:
+                b = base["edges"][i]
+                out["reduction_percent"] = 100.0 * (1.0 - e["peak_torque_nm"] / b["peak_torque_nm"])
+                out["fight_reduction_percent"] = 100.0 * (
+                    1.0 - e["fight_torque_nm"] / b["fight_torque_nm"])
+            edges.append(out)
+        errors = [max(e["speed_error_front_percent"], e["speed_error_rear_percent"])
+                  for e in m["edges"] if e["measured"]]
+        modes[name] = {"edges": edges, "slip_percent": m["slip_percent"],
+                       "speed_error_percent": max(errors) if errors else None,
+                       "distance_m": m["distance_m"], "sim_time_s": m["sim_time_s"]}
+    return {"baseline": baseline, "modes": modes}
+
+
+def fmt(v, spec="{:.2f}"):
+    return "-" if v is None else spec.format(v)
+
+
+def markdown(summary):
+    lines = ["# OCC run summary", "",
+             f"Reductions are against the run `{summary['baseline']}` (DESIGN.md §8).", "",
+             "| run | edge | peak [N m] | abs peak [N m] | reduction | fight [N m] | fight red. "
+             "| common [N m] | spring peak [N m] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, m in summary["modes"].items():
+        for e in m["edges"]:
+            lines.append(f"| {name} | {e['kind']} {e['gamma_deg']:.0f}° | {fmt(e['peak_torque_nm'])} "
+                         f"| {fmt(e['abs_peak_torque_nm'])} | {fmt(e['reduction_percent'], '{:.0f} %')} "
+                         f"| {fmt(e['fight_torque_nm'])} | {fmt(e['fight_reduction_percent'], '{:.0f} %')} "
+                         f"| {fmt(e['common_torque_nm'])} | {fmt(e['spring_peak_torque_nm'])} |")
+    lines += ["", "| run | slip | speed error (max over edges, pairs) |", "|---|---|---|"]
+    for name, m in summary["modes"].items():
+        lines.append(f"| {name} | {fmt(m['slip_percent'], '{:.3f} %')} "
+                     f"| {fmt(m['speed_error_percent'], '{:.1f} %')} |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("runs", nargs="+", help="run folders")
+    p.add_argument("--out", help="folder for summary.md/json (default: the runs' parent)")
+    p.add_argument("--baseline", default="uncontrolled", help="run name reductions refer to")
+    p.add_argument("--build", default="build/default")
+    p.add_argument("--no-plots", action="store_true")
+    args = p.parse_args()
+    runs = {}
+    for r in args.runs:
+        run_dir = Path(r)
+        try:
+            info = json.loads((run_dir / "run.json").read_text())
+            track = find_track(info)
+            runs[run_dir.name] = measure(run_dir, track, args.build)
+            if not args.no_plots:
+                plot_run(run_dir.name, run_dir, runs[run_dir.name], track, args.build)
+        except (OSError, ValueError, subprocess.CalledProcessError) as e:
+            print(f"occ report: {run_dir}: {e}", file=sys.stderr)
+            return 1
+    out = Path(args.out) if args.out else Path(args.runs[0]).resolve().parent
+    out.mkdir(parents=True, exist_ok=True)
+    summary = summarise(runs, args.baseline)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    md = markdown(summary)
+    (out / "summary.md").write_text(md)
+    print(md)
+    print(f"[report] {out / 'summary.md'}, {out / 'summary.json'}; plots in each run folder")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
