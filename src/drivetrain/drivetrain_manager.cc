@@ -44,6 +44,10 @@ DrivetrainManager::DrivetrainManager(const DrivetrainConfig& config, const Drive
       shapers_{SetpointShaper(config.limits), SetpointShaper(config.limits),
                SetpointShaper(config.limits), SetpointShaper(config.limits)} {}
 
+int64_t DrivetrainManager::TimeoutUs() const {
+  return std::llround(config_.setpoint_timeout_s * 1e6);
+}
+
 MotorCommand DrivetrainManager::ZeroCommand(int64_t utime, int64_t seq) const {
   MotorCommand c;
   c.utime = utime;
@@ -60,8 +64,8 @@ TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
   if (first_tick_utime_ < 0) first_tick_utime_ = m.utime;
   last_tick_utime_ = std::max(last_tick_utime_, m.utime);
   const int64_t reference = last_setpoint_utime_ >= 0 ? last_setpoint_utime_ : first_tick_utime_;
-  r.setpoint_age_s = 1e-6 * static_cast<double>(m.utime - reference);
-  if (r.setpoint_age_s > config_.setpoint_timeout_s) {
+  r.setpoint_age_s = static_cast<double>(m.utime - reference) / 1e6;
+  if (m.utime - reference > TimeoutUs()) {
     if (!holding_) r.event = HoldEvent::kEntered;
     holding_ = true;
     for (SetpointShaper& s : shapers_) s.Reset(0.0);
@@ -73,8 +77,7 @@ TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
 SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoint& sp) {
   SetpointResult r;
   if (!Finite(sp) || (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_)) return r;
-  if (last_tick_utime_ >= 0 &&
-      1e-6 * static_cast<double>(last_tick_utime_ - sp.utime) > config_.setpoint_timeout_s) {
+  if (last_tick_utime_ >= 0 && last_tick_utime_ - sp.utime > TimeoutUs()) {
     r.stale = true;
     return r;
   }

@@ -76,6 +76,7 @@ class DrivetrainManager {
 
  private:
   MotorCommand ZeroCommand(int64_t utime, int64_t seq) const;
+  int64_t TimeoutUs() const;
 
   DrivetrainConfig config_;
   DrivetrainModel model_;

@@ -82,8 +82,8 @@ bool PlanarController::SetCommand(const TeleopCommand& cmd, int64_t arrival_utim
 
 CommandState PlanarController::Classify(int64_t tick_utime) const {
   if (!has_command_) return CommandState::kNone;
-  const double age_s = 1e-6 * static_cast<double>(tick_utime - arrival_utime_);
-  if (config_.teleop_timeout_s > 0.0 && age_s > config_.teleop_timeout_s) {
+  const int64_t timeout_us = std::llround(config_.teleop_timeout_s * 1e6);
+  if (timeout_us > 0 && tick_utime - arrival_utime_ > timeout_us) {
     return CommandState::kStale;
   }
   return command_.deadman ? CommandState::kActive : CommandState::kDeadmanReleased;
