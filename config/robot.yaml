@@ -24,10 +24,18 @@ friction_coefficient: 0.5   # steel on steel, dry: traction saturates at mu*N (0
 rolling_resistance: 0.01
 gear_ratio: 264.0           # [thesis] motor:wheel = 198 * 16/12
 gear_efficiency: 0.65       # 3-stage planetary (~0.66) times one spur stage (~0.97)
+# The same efficiency applies in both power directions: driving, the wheel gets eta * N * the
+# motor torque; back-driven, the motor gets eta / N * the wheel torque. The blend between
+# the two is smooth over this power (1 mW, far below the ~0.1 W a wheel takes at 10 mm/s).
+gear_efficiency_smoothing_w: 0.001
 # Torsional compliance between gearhead output and wheel (shaft, couplings, backlash
 # taken as linear): 40 N m/rad winds up 0.1 rad at the 4 N m rating, typical for a
 # small planetary gearhead driving through a spur pair.
 drivetrain_stiffness_nm_rad: 40.0
+# Structural damping of that compliance (rubber-free steel parts: a damping ratio of a
+# few per cent against the reflected rotor inertia 3.8e-7 * 264^2 = 0.026 kg m^2, whose
+# mode is at sqrt(40/0.026) = 39 rad/s: 2 * 0.1 * 39 * 0.026 = 0.2 N m s/rad). Must be > 0:
+# the simulator's massless wheel sits between this damper and the creep law.
 drivetrain_damping_nm_s_rad: 0.2
 motor_sign: [1, -1, -1, 1]  # FL, FR, RR, RL: right motors are mounted mirrored [thesis §2.2]
 
@@ -43,6 +51,9 @@ motor:
   rotor_inertia_kg_m2: 3.8e-7
   viscous_friction_nm_s_rad: 1.0e-6
   coulomb_friction_nm: 0.4e-3
+  # Coulomb friction regularised as tau_c * w / sqrt(w^2 + w_s^2): 2 rad/s at the motor is
+  # 0.0076 rad/s at the wheel, 0.2 mm/s at the rim, far below the drive speeds.
+  coulomb_smoothing_rad_s: 2.0
 
 # Per-motor relative one-sigma spread (production tolerance), used by the simulator.
 spread:
@@ -58,6 +69,32 @@ controller:
   ki_v_rad: 2.0             # volts per rad of integrated error
   supply_voltage_v: 12.0
   current_limit_a: 1.74     # = the 4 N m wheel torque rating (see motor above)
+  # The drive's speed estimate: encoder position difference per controller period,
+  # first-order filtered (a 2048-count encoder at 2 kHz quantises speed to 6.1 rad/s).
+  speed_filter_s: 0.002
+
+# Rigid body (not in the thesis): a 7.5 kg box 110 mm long, 80 mm high, 320 mm wide
+# (w_front = 160 mm each side): pitch m*(0.11^2+0.08^2)/12, yaw m*(0.11^2+0.32^2)/12.
+body:
+  pitch_inertia_kg_m2: 0.0116
+  yaw_inertia_kg_m2: 0.0716
+  # [thesis §4.2.1] COM in the middle between the axles; its height is not given. Motors,
+  # gears and magnets sit on the axles, so it is taken on the wheel-centre line.
+  com_height_m: 0.0
+
+# Wheel-steel contact (not in the thesis).
+contact:
+  # Creep law: traction = C * slip ratio, saturating at mu * N. Kalker's linear theory for
+  # a 30 mm steel wheel, ~10 mm wide, pressed with 400 N gives C of order 5e5 N; taken
+  # lower (2e5 N) for surface roughness and wear. [thesis Table D.1] measured slip <= 0.26 %.
+  creep_coefficient_n: 2.0e5
+  # The slip ratio uses sqrt(v^2 + v_min^2) so that it stays finite at standstill.
+  creep_min_speed_m_s: 0.001
+  # Sign regularisation of rolling resistance: mu_r * N * v / sqrt(v^2 + this^2).
+  rolling_smoothing_m_s: 0.001
+  # Lateral skid friction while turning (mu * N, regularised over this lateral speed):
+  # a coarse skid-steer model for planar control's angular speed on a flat plate.
+  lateral_smoothing_m_s: 0.005
 
 encoder_counts_per_rev: 2048.0  # motor side, 512 lines x4 quadrature
 current_noise_a: 0.005

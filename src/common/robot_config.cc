@@ -30,6 +30,7 @@ MotorParams ReadMotor(const ConfigReader& c) {
   m.rotor_inertia_kg_m2 = c.GetDouble("rotor_inertia_kg_m2", Range::Positive());
   m.viscous_friction_nm_s_rad = c.GetDouble("viscous_friction_nm_s_rad", Range::NonNegative());
   m.coulomb_friction_nm = c.GetDouble("coulomb_friction_nm", Range::NonNegative());
+  m.coulomb_smoothing_rad_s = c.GetDouble("coulomb_smoothing_rad_s", Range::Positive());
   c.Finish();
   return m;
 }
@@ -52,6 +53,26 @@ DriveControllerParams ReadController(const ConfigReader& c) {
   p.ki_v_rad = c.GetDouble("ki_v_rad", Range::NonNegative());
   p.supply_voltage_v = c.GetDouble("supply_voltage_v", Range::Positive());
   p.current_limit_a = c.GetDouble("current_limit_a", Range::Positive());
+  p.speed_filter_s = c.GetDouble("speed_filter_s", Range::NonNegative());
+  c.Finish();
+  return p;
+}
+
+BodyParams ReadBody(const ConfigReader& c) {
+  BodyParams b;
+  b.pitch_inertia_kg_m2 = c.GetDouble("pitch_inertia_kg_m2", Range::Positive());
+  b.yaw_inertia_kg_m2 = c.GetDouble("yaw_inertia_kg_m2", Range::Positive());
+  b.com_height_m = c.GetDouble("com_height_m", Range::Closed(-0.1, 0.1));
+  c.Finish();
+  return b;
+}
+
+ContactParams ReadContact(const ConfigReader& c) {
+  ContactParams p;
+  p.creep_coefficient_n = c.GetDouble("creep_coefficient_n", Range::Positive());
+  p.creep_min_speed_m_s = c.GetDouble("creep_min_speed_m_s", Range::Positive());
+  p.rolling_smoothing_m_s = c.GetDouble("rolling_smoothing_m_s", Range::Positive());
+  p.lateral_smoothing_m_s = c.GetDouble("lateral_smoothing_m_s", Range::Positive());
   c.Finish();
   return p;
 }
@@ -67,8 +88,10 @@ RobotConfig ReadRobot(const ConfigReader& c) {
   r.rolling_resistance = c.GetDouble("rolling_resistance", Range::Closed(0.0, 0.5));
   r.gear_ratio = c.GetDouble("gear_ratio", Range::Positive());
   r.gear_efficiency = c.GetDouble("gear_efficiency", {0.0, 1.0, true, false});
+  r.gear_efficiency_smoothing_w = c.GetDouble("gear_efficiency_smoothing_w", Range::Positive());
   r.drivetrain_stiffness_nm_rad = c.GetDouble("drivetrain_stiffness_nm_rad", Range::Positive());
-  r.drivetrain_damping_nm_s_rad = c.GetDouble("drivetrain_damping_nm_s_rad", Range::NonNegative());
+  // The massless-wheel contact solve needs damping in series with the creep (sim/README.md).
+  r.drivetrain_damping_nm_s_rad = c.GetDouble("drivetrain_damping_nm_s_rad", Range::Positive());
   const auto signs = c.GetDoubles("motor_sign", kNumWheels, Range::Closed(-1.0, 1.0));
   for (int i = 0; i < kNumWheels; ++i) {
     if (signs[i] != 1.0 && signs[i] != -1.0) {
@@ -79,6 +102,8 @@ RobotConfig ReadRobot(const ConfigReader& c) {
   r.motor = ReadMotor(c.Child("motor"));
   r.spread = ReadSpread(c.Child("spread"));
   r.controller = ReadController(c.Child("controller"));
+  r.body = ReadBody(c.Child("body"));
+  r.contact = ReadContact(c.Child("contact"));
   r.encoder_counts_per_rev = c.GetDouble("encoder_counts_per_rev", Range::Positive());
   r.current_noise_a = c.GetDouble("current_noise_a", Range::NonNegative());
   c.Finish();

@@ -32,6 +32,7 @@ struct MotorParams {
   double rotor_inertia_kg_m2 = 3.8e-7;   // rotor plus first gear stage
   double viscous_friction_nm_s_rad = 1.0e-6;
   double coulomb_friction_nm = 0.4e-3;
+  double coulomb_smoothing_rad_s = 2.0;  // Coulomb friction = tau_c * w / sqrt(w^2 + this^2)
 };
 
 // Relative one-sigma spread of each motor's parameters around the nominal ones.
@@ -49,6 +50,22 @@ struct DriveControllerParams {
   double ki_v_rad = 2.0;     // voltage per integrated motor angle error
   double supply_voltage_v = 12.0;
   double current_limit_a = 1.74;  // = 4 N m wheel torque rating at nominal k_t and efficiency
+  double speed_filter_s = 0.002;  // first-order filter of the encoder speed estimate
+};
+
+// Rigid body beyond the geometry: inertias and where the mass sits.
+struct BodyParams {
+  double pitch_inertia_kg_m2 = 0.0116;  // about the lateral axis through the COM
+  double yaw_inertia_kg_m2 = 0.0716;    // about the plate normal through the COM
+  double com_height_m = 0.0;            // COM offset from the wheel-centre line, away from steel
+};
+
+// Wheel-steel contact: creep law and the smoothing of sign changes.
+struct ContactParams {
+  double creep_coefficient_n = 2.0e5;    // traction = C * slip ratio until mu * N
+  double creep_min_speed_m_s = 0.001;    // slip ratio = slip speed / sqrt(v^2 + this^2)
+  double rolling_smoothing_m_s = 0.001;  // rolling resistance sign regularisation
+  double lateral_smoothing_m_s = 0.005;  // lateral skid friction regularisation (turning)
 };
 
 struct RobotConfig {
@@ -61,12 +78,15 @@ struct RobotConfig {
   double rolling_resistance = 0.01;         // rolling counter-force / normal force
   double gear_ratio = 198.0 * 16.0 / 12.0;  // motor : wheel = 264
   double gear_efficiency = 0.65;
-  double drivetrain_stiffness_nm_rad = 40.0;  // wheel side, gear to wheel
+  double gear_efficiency_smoothing_w = 0.001;  // power scale of the drive/back-drive blend
+  double drivetrain_stiffness_nm_rad = 40.0;   // wheel side, gear to wheel
   double drivetrain_damping_nm_s_rad = 0.2;
   std::array<double, kNumWheels> motor_sign{1.0, -1.0, -1.0, 1.0};  // mirrored mounting
   MotorParams motor;
   MotorSpread spread;
   DriveControllerParams controller;
+  BodyParams body;
+  ContactParams contact;
   double encoder_counts_per_rev = 2048.0;  // motor side, after quadrature
   double current_noise_a = 0.005;          // one sigma
 };

@@ -1,0 +1,116 @@
+// occ_bench_sim: physics speed as a multiple of real time, and the §8 measures of one
+// open-loop run (equal set speeds = uncontrolled, or the exact motor ratio).
+//
+//   track file + robot file --> Simulator stepped in-process (no LCM)
+//   --> real-time multiple, per-edge peak / fight / common-mode torque, slip (stdout)
+//   --> optional CSV of the per-tick samples
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+
+#include "sim/physics/run.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Simulator benchmark and open-loop run (DESIGN.md §7, §8)"};
+  std::string track_file = "sim/tracks/reference.yaml", robot_file = "config/robot.yaml";
+  std::string drive = "equal", csv;
+  double rate_hz = 1000.0, substep_s = 0.0005, speed = 0.0;
+  int order = 2;
+  uint64_t seed = 1;
+  app.add_option("--track", track_file, "track file")->check(CLI::ExistingFile);
+  app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
+  app.add_option("--rate-hz", rate_hz, "tick rate")->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--substep-s", substep_s, "max integration substep")
+      ->check(CLI::Range(1e-6, 0.01));
+  app.add_option("--order", order, "Runge-Kutta order (2 or 4)")->check(CLI::IsMember({2, 4}));
+  app.add_option("--seed", seed, "seed of spread and noise");
+  app.add_option("--speed", speed, "rim speed [m/s] (default: the track's)");
+  app.add_option("--drive", drive, "equal (uncontrolled) or exact (q_m from ground truth)")
+      ->check(CLI::IsMember({"equal", "exact"}));
+  app.add_option("--csv", csv, "write per-tick samples here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
+    const occ::sim::Track track = occ::sim::LoadTrack(track_file);
+    occ::sim::SimOptions o;
+    o.tick_s = 1.0 / rate_hz;
+    o.max_substep_s = substep_s;
+    o.integrator_order = order;
+    o.seed = seed;
+    {
+      // Physics alone: Step() with equal targets, nothing recorded.
+      occ::sim::Simulator bench(robot, track, o);
+      const auto targets = occ::sim::EqualTargets(robot, track.drive_speed_m_s);
+      const int ticks = static_cast<int>(60.0 * rate_hz);
+      const auto w0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
+      for (int k = 0; k < ticks; ++k) bench.Step(targets);
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      std::printf(
+          "physics alone: %.0f s simulated in %.3f s CPU (%.3f s wall): %.0fx real time at %.0f Hz "
+          "(%.0fx by wall clock on this shared machine)\n",
+          bench.time_s(), cpu, wall, bench.time_s() / cpu, rate_hz, bench.time_s() / wall);
+    }
+    occ::sim::Simulator sim(robot, track, o);
+    const double v = speed > 0 ? speed : track.drive_speed_m_s;
+    const auto d = drive == "equal" ? occ::sim::Drive::kEqual : occ::sim::Drive::kExactRatio;
+    const occ::sim::RunResult run = occ::sim::RunTrack(&sim, d, v, 600.0, true);
+    std::printf("track %s, drive %s at %.1f mm/s, %.0f Hz tick, substep %.3g s, RK%d\n",
+                track_file.c_str(), drive.c_str(), v * 1e3, rate_hz, substep_s, order);
+    std::printf("simulated %.2f s in %.3f s wall: %.0fx real time (%s)\n", run.sim_s, run.wall_s,
+                run.sim_s / run.wall_s,
+                run.finished ? "finished" : (run.stalled ? "STALLED" : "time limit"));
+    const auto edges = occ::sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const auto m = occ::sim::MeasureEdge(run.samples, {edges[e].begin_s_m, edges[e].end_s_m});
+      if (!m) {
+        std::printf("edge %zu: window not covered\n", e);
+        continue;
+      }
+      std::printf(
+          "edge %zu [%.1f, %.1f] mm: peak |tau| %.3f N m, edge peak %.3f N m (motor %d), fight "
+          "%.3f N m (abs %.3f), common-mode %.3f N m (abs %.3f), window %.1f-%.1f s\n",
+          e, edges[e].begin_s_m * 1e3, edges[e].end_s_m * 1e3, m->peak_abs_nm, m->edge_peak_nm,
+          m->peak_motor, m->fight_nm, m->fight_abs_nm, m->common_nm, m->common_abs_nm,
+          m->window_begin_time_s, m->window_end_time_s);
+    }
+    double max_spring = 0, max_slip = 0;
+    for (const auto& t : run.truths) {
+      for (int i = 0; i < 4; ++i) {
+        max_spring = std::max(max_spring, std::abs(t.spring_torque_nm[i]));
+        max_slip = std::max(max_slip, std::abs(t.wheel_slip[i]));
+      }
+    }
+    const double slip = occ::sim::Slip(run.motor_travel_rad, robot.gear_ratio,
+                                       robot.geometry.wheel_radius_m, run.real_distance_m);
+    const occ::sim::EnergyBalance e = sim.energy();
+    std::printf(
+        "slip (Table D.1 method) %.4f %%, max |spring torque| %.3f N m, max |wheel slip| %.4f\n",
+        slip * 100, max_spring, max_slip);
+    std::printf(
+        "energy: in %.4f J, losses %.4f J, stored %.4f J (gravity %.4f J), residual %.3g %%\n",
+        e.in_j, e.loss_j(), e.stored_j, e.gravity_j, 100 * e.residual_j() / e.in_j);
+    if (!csv.empty()) {
+      std::ofstream f(csv);
+      f << "time_s,s_front_m,s_rear_m,tau_fl,tau_fr,tau_rr,tau_rl,spring_fl,spring_fr,spring_rr,"
+           "spring_rl,normal_fl,normal_rr\n";
+      for (size_t k = 0; k < run.samples.size(); ++k) {
+        const auto& s = run.samples[k];
+        const auto& t = run.truths[k];
+        f << s.time_s << ',' << s.s_lead_m << ',' << s.s_trail_m;
+        for (double x : s.wheel_torque_nm) f << ',' << x;
+        for (double x : t.spring_torque_nm) f << ',' << x;
+        f << ',' << t.normal_force_n[0] << ',' << t.normal_force_n[2] << '\n';
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "occ_bench_sim: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

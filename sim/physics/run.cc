@@ -1,0 +1,80 @@
+#include "sim/physics/run.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace occ::sim {
+
+double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double current_a) {
+  return robot.motor_sign[motor] * current_a * robot.motor.torque_constant_nm_a * robot.gear_ratio *
+         robot.gear_efficiency;
+}
+
+std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double speed_m_s) {
+  std::array<double, kNumWheels> t{};
+  const double motor = speed_m_s / robot.geometry.wheel_radius_m * robot.gear_ratio;
+  for (int i = 0; i < kNumWheels; ++i) t[i] = robot.motor_sign[i] * motor;
+  return t;
+}
+
+std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s) {
+  const RobotConfig& robot = sim.robot();
+  const double r = robot.geometry.wheel_radius_m;
+  const double sigma = sim.body().SigmaForFront(sim.truth().s_front_m);
+  const BodyJacobians j = sim.body().JacobiansAt(sigma);
+  const double front = j.ds_front / r + j.dpitch;
+  const double rear = j.ds_rear / r + j.dpitch;
+  const double lead = std::max(std::abs(front), std::abs(rear));
+  const double scale = speed_m_s / r * robot.gear_ratio / lead;
+  std::array<double, kNumWheels> t{};
+  for (int i = 0; i < kNumWheels; ++i) {
+    t[i] = robot.motor_sign[i] * scale * (IsFront(i) ? front : rear);
+  }
+  return t;
+}
+
+RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_time_s,
+                   bool keep_truth) {
+  RunResult out;
+  const RobotConfig& robot = sim->robot();
+  const std::array<double, kNumWheels> start = sim->sensors().position_rad;
+  const double path0 = sim->truth().path_length_m;
+  double best_s = sim->truth().s_front_m, best_time = sim->time_s();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double t0 = sim->time_s();
+  while (sim->time_s() - t0 < max_time_s) {
+    const auto targets = drive == Drive::kEqual ? EqualTargets(robot, speed_m_s)
+                                                : ExactRatioTargets(*sim, speed_m_s);
+    const SensorReadings& s = sim->Step(targets);
+    const Truth t = sim->truth();
+    MeasureSample m;
+    m.time_s = t.time_s;
+    for (int i = 0; i < kNumWheels; ++i) {
+      m.wheel_torque_nm[i] = WheelTorqueFromCurrent(robot, i, s.current_a[i]);
+    }
+    m.s_lead_m = t.s_front_m;
+    m.s_trail_m = t.s_rear_m;
+    out.samples.push_back(m);
+    if (keep_truth) out.truths.push_back(t);
+    if (t.s_front_m > best_s + 1e-4) {
+      best_s = t.s_front_m;
+      best_time = t.time_s;
+    } else if (t.time_s - best_time > 5.0) {
+      out.stalled = true;
+      break;
+    }
+    if (sim->finished()) {
+      out.finished = true;
+      break;
+    }
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.sim_s = sim->time_s() - t0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    out.motor_travel_rad[i] = sim->sensors().position_rad[i] - start[i];
+  }
+  out.real_distance_m = sim->truth().path_length_m - path0;
+  return out;
+}
+
+}  // namespace occ::sim
