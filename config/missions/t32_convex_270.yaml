@@ -1,11 +1,12 @@
-# Thesis Table 3.2 No.6-10 on a single convex edge of gamma = 270 deg: control start (No.6),
-# speed accuracy (No.7), control stop (No.8), slip (No.9), structural stress (No.10).
-# The track starts the leading wheel 100 mm before the edge; the edge is announced at
-# t = 2.5 s, 50 mm ahead. 0.30 m of travel crosses the edge with straight plate after it.
+# Thesis Table 3.2 No.6-10 on a single convex edge of gamma = 270 deg (sim/tracks/convex_270.yaml):
+# control start (No.6), speed accuracy (No.7), control stop (No.8), slip (No.9) and
+# structural stress (No.10). The track starts the front wheel centre 150 mm before the
+# edge; the operator announces it 100 mm ahead (at 50 mm of travel = 5 s at 10 mm/s).
+# For runs whose obstacle source is the track, drop the obstacles: the track announces.
 name: t32_convex_270
-description: Table 3.2 No.6-10, single convex edge gamma 270 deg, 20 mm/s, announced 50 mm ahead
+description: Table 3.2 No.6-10, single convex edge gamma 270 deg, 10 mm/s, announced 100 mm ahead
 segments:
-  - {linear_speed_m_s: 0.02, distance_m: 0.30}
+  - {linear_speed_m_s: 0.010, distance_m: 0.55}
   - {duration_s: 2.0}
 obstacles:
-  - {at_s: 2.5, kind: convex, gamma_deg: 270, distance_m: 0.05}
+  - {at_s: 5.0, kind: convex, gamma_deg: 270, distance_m: 0.10}

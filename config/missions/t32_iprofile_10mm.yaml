@@ -1,9 +1,11 @@
-# Thesis Table 3.2 No.6-10 on the 10 mm I-profile (thesis §3.1.3, six phases). The track
-# starts the leading wheel 100 mm before the profile; announced at t = 2.5 s, 50 mm ahead.
+# Thesis Table 3.2 No.6-10 on the 10 mm I-profile (thesis §3.1.3, six phases;
+# sim/tracks/iprofile_10.yaml). The track starts the front wheel centre 150 mm before the
+# profile; the operator announces it 100 mm ahead (at 5 s). For runs whose obstacle source
+# is the track, drop the obstacles: the track announces.
 name: t32_iprofile_10mm
-description: Table 3.2 No.6-10, I-profile 10 mm, 20 mm/s, announced 50 mm ahead
+description: Table 3.2 No.6-10, I-profile 10 mm, 10 mm/s, announced 100 mm ahead
 segments:
-  - {linear_speed_m_s: 0.02, distance_m: 0.30}
+  - {linear_speed_m_s: 0.010, distance_m: 0.46}
   - {duration_s: 2.0}
 obstacles:
-  - {at_s: 2.5, kind: iprofile, size_m: 0.010, distance_m: 0.05}
+  - {at_s: 5.0, kind: iprofile, size_m: 0.010, distance_m: 0.10}

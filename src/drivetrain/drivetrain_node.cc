@@ -9,7 +9,10 @@ namespace occ::drivetrain {
 DrivetrainNode::DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config,
                                const DrivetrainModel& model, const std::string& setpoint_channel)
     : lcm_(lcm), manager_(config, model), setpoint_channel_(setpoint_channel) {
-  counters_.state = "hold";
+  // Ready once configured and subscribed (the tick source may wait for it); holding
+  // until set-points arrive.
+  counters_.ready = true;
+  counters_.state = "hold (waiting for ticks)";
   Subscribe<occ::motor_state_t>(lcm_, channel::kMotorState, kControlQueue,
                                 [this](const occ::motor_state_t& m) { OnMotorState(m); });
   Subscribe<occ::wheel_speeds_t>(lcm_, setpoint_channel_, kControlQueue,
@@ -42,7 +45,6 @@ void DrivetrainNode::OnMotorState(const occ::motor_state_t& msg) {
     lcm_.publish(channel::kMotorCmd, &cmd);
   }
   LogHold(r.event, r.setpoint_age_s, msg.seq);
-  counters_.ready = true;
   counters_.state = manager_.holding() ? "hold" : "running";
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));

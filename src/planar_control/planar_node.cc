@@ -7,6 +7,10 @@
 namespace occ::planar {
 
 PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config) : lcm_(lcm), controller_(config) {
+  // Ready once configured and subscribed: the tick source (simulator, bridge) may wait
+  // for every node's readiness before it starts ticking.
+  counters_.ready = true;
+  counters_.state = "waiting for ticks";
   Subscribe<occ::teleop_t>(lcm_, channel::kTeleop, kControlQueue,
                            [this](const occ::teleop_t& m) { OnTeleop(m); });
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
@@ -43,7 +47,6 @@ void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
   lcm_.publish(channel::kWheelPlan, &plan);
   if (out.state == CommandState::kStale) ++counters_.stale;
   LogState(out.state);
-  counters_.ready = true;
   counters_.state = ToString(out.state);
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));

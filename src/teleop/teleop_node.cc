@@ -12,6 +12,8 @@ namespace occ::teleop {
 
 MissionNode::MissionNode(lcm::LCM& lcm, const Mission& mission)
     : lcm_(lcm), runner_(mission), source_("mission:" + mission.file) {
+  // Ready once the mission is loaded: with --clock ticks it waits for the first tick.
+  counters_.ready = true;
   counters_.state = "waiting for clock";
 }
 
@@ -51,6 +53,8 @@ void MissionNode::OnClock(int64_t clock_utime) {
 
 GamepadNode::GamepadNode(lcm::LCM& lcm, const GamepadConfig& config)
     : lcm_(lcm), config_(config), mapper_(config.mapping) {
+  // Ready from the start: without a device it works by sending stops (state says why).
+  counters_.ready = true;
   counters_.state = "no device";
 }
 
@@ -64,14 +68,12 @@ void GamepadNode::TryOpen(int64_t now_us) {
                     config_.reconnect_period_s);
     }
     reported_missing_ = true;
-    counters_.ready = false;
     counters_.state = "no device";
     return;
   }
   spdlog::info("teleop: gamepad '{}' on {}: hold the deadman button to drive", device_->name(),
                config_.device);
   reported_missing_ = false;
-  counters_.ready = true;
   counters_.state = "running";
 }
 
@@ -86,7 +88,6 @@ void GamepadNode::OnReadable() {
   device_.reset();
   mapper_.Reset();
   reported_missing_ = true;
-  counters_.ready = false;
   counters_.state = "unplugged";
   PublishStop();
 }

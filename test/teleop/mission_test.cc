@@ -110,7 +110,7 @@ TEST(Mission, EveryShippedMissionLoads) {
         "config/missions/t31_no4_curves.yaml", "config/missions/t31_no5_obstacles.yaml",
         "config/missions/t32_reference_track.yaml", "config/missions/t32_concave_90.yaml",
         "config/missions/t32_concave_135.yaml", "config/missions/t32_convex_270.yaml",
-        "config/missions/t32_iprofile_10mm.yaml"}) {
+        "config/missions/t32_iprofile_10mm.yaml", "config/missions/reference_track.yaml"}) {
     SCOPED_TRACE(f);
     const Mission m = LoadMission(f);
     EXPECT_GT(m.duration_s(), 0.0);

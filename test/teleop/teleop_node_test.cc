@@ -105,7 +105,7 @@ TEST(GamepadNode, MissingDeviceSendsStopCommands) {
     EXPECT_EQ(t.linear_speed_m_s, 0.0);
     EXPECT_EQ(t.source, "gamepad");
   }
-  EXPECT_FALSE(node.counters().ready);
+  EXPECT_EQ(node.counters().state, "no device");
 }
 
 }  // namespace
