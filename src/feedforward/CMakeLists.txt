@@ -1,0 +1,4 @@
+occ_library(occ_feedforward_lib
+  SOURCES feedforward_controller.cc feedforward_config.cc feedforward_lcm.cc feedforward_node.cc
+  DEPS occ_kinematics occ_common)
+occ_executable(occ_feedforward SOURCES main.cc DEPS occ_feedforward_lib CLI11::CLI11)

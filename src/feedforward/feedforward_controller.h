@@ -1,0 +1,146 @@
+// Feedforward over announced obstacles (thesis ch. 3, App. C.1; DESIGN.md §2).
+//
+// Pass-through until an obstacle is announced. Then, by the leading wheel pair's travel
+// measured from the encoders, the wheel pair whose motors must turn faster keeps the
+// planned speed and the other gets it times the geometric motor ratio q_m, so that no
+// set-point exceeds the plan and none is unbounded. An electronic cam corrects the
+// follower against the rotation the profile predicts for the leader's. Back to
+// pass-through once the trailing pair has passed the last corner feature.
+//
+// Frames: everything inside is "kinematic": the kinematic front pair is the one ahead
+// in the direction of travel toward the obstacle (the physical rear pair when the
+// announcement says direction -1), speeds and angles positive toward the obstacle.
+// Pure: no clock, no LCM; Step() takes dt explicitly and never throws.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "kinematics/closed_forms.h"
+#include "kinematics/configuration.h"
+
+namespace occ::ff {
+
+enum class Mode { kExact, kThesisTime, kThesisTravel };
+const char* ToString(Mode mode);
+
+struct FeedforwardConfig {
+  Mode mode = Mode::kExact;
+  double wheel_radius_m = 0.030;    // robot file
+  double wheel_distance_m = 0.050;  // robot file
+  double table_step_m = 1e-4;       // configuration table step of the front centre
+  double cam_gain_per_s = 5.0;      // follower speed correction per metre of cam error
+  double cam_max_fraction = 0.2;    // |correction| <= this * |planned speed|
+  double smoothing_s = 0.010;       // set-point steps (concave kinks) are blended over this
+  double step_threshold = 0.02;     // per-tick change of a normalised set-point that is a step
+  double max_plan_speed_m_s = 0.5;  // plans beyond this (or non-finite) are rejected
+  double max_distance_m = 2.0;      // announcements farther ahead are rejected
+  double abort_backoff_m = 0.2;     // cancel if the robot backs off this far from the start
+  double thesis_max_ratio = 3.0;    // thesis modes: follower <= this * leader (eq. 3.2 -> inf)
+  double stale_timeout_s = 0.020;   // node: wheel state older than the plan by more -> unusable
+};
+
+// Rim speeds relative to the body, positive = forward, order FL, FR, RR, RL.
+struct WheelSpeeds {
+  std::array<double, 4> speed_m_s{};
+  bool enable = false;
+};
+
+struct WheelState {
+  std::array<double, 4> angle_rad{};  // wheel angle relative to the body (= encoder / gear)
+  std::array<double, 4> speed_m_s{};
+  std::array<bool, 4> valid{};
+};
+
+struct Obstacle {
+  std::string source;
+  std::string kind;  // concave, convex, iprofile, step, spec
+  double gamma_deg = 0.0;
+  double size_m = 0.0;  // I-profile thickness or step height (negative: step down)
+  std::string spec;
+  double distance_m = 0.0;  // leading wheel travel until the edge begins
+  int direction = 1;        // +1 forward, -1 backward
+};
+
+struct Status {
+  std::string mode;
+  bool active = false;
+  std::string phase = "idle";  // idle, approach, crossing (exact); approach, phase N (thesis)
+  int leader = 0;              // 0 = physical front pair leads, 1 = rear pair
+  double s_front_m = 0.0;      // physical front centre, s along the profile (0 = edge start)
+  double s_rear_m = 0.0;
+  double q_motor = 1.0;          // commanded physical rear / front motor speed ratio
+  double q_motor_profile = 1.0;  // the profile's q_m (physical rear / front) at s
+  double cam_error_m = 0.0;      // follower rotation minus predicted, times r
+};
+
+struct Output {
+  WheelSpeeds speeds;
+  Status status;
+  bool plan_rejected = false;   // non-finite or beyond max_plan_speed: zero, disabled
+  bool state_unusable = false;  // missing or invalid wheel state: plan passed through
+};
+
+class FeedforwardController {
+ public:
+  explicit FeedforwardController(const FeedforwardConfig& config);
+
+  // Validates an announcement and prepares its table. Returns "" if accepted, else the
+  // reason (unknown kind, angle out of range, non-finite numbers, a profile that cannot
+  // be crossed, one already active, a kind the thesis modes do not cover).
+  std::string Announce(const Obstacle& obstacle);
+  // One tick: `state` is null when no usable wheel state is available.
+  Output Step(const WheelSpeeds& plan, const WheelState* state, double dt_s);
+
+  bool active() const { return crossing_.has_value(); }
+  const FeedforwardConfig& config() const { return config_; }
+  // Profile SPEC an announcement stands for ("" if the kind is unknown).
+  static std::string SpecOf(const Obstacle& obstacle);
+
+ private:
+  struct Crossing {
+    Obstacle obstacle;
+    kin::ConfigurationTable table;
+    kin::thesis::Edge edge = kin::thesis::Edge::kConcave;
+    double gamma_rad = 0.0;
+    double thickness_m = 0.0;
+    bool armed = false;
+    double offset_front_rad = 0.0;  // table angle minus measured (kinematic) angle
+    double offset_rear_rad = 0.0;
+    double s_front_m = 0.0;  // kinematic front, estimated from the leader's encoders
+    bool front_leads = true;
+    // Set-point blending (normalised kinematic front, rear).
+    std::array<double, 2> last_norm{1.0, 1.0};
+    std::array<double, 2> blend{0.0, 0.0};
+    std::array<double, 2> blend_rate{0.0, 0.0};
+    // Thesis modes.
+    bool thesis_started = false;
+    double thesis_t_s = 0.0;
+    double thesis_x_m = 0.0;
+    double thesis_v_m_s = 0.0;
+    bool thesis_front_leads = true;
+    double last_psi_front = 0.0, last_psi_rear = 0.0;
+    double start_psi_front = 0.0;
+  };
+  struct Track {  // where the robot is on the table this tick
+    kin::Configuration c;
+    double psi_front = 0.0, psi_rear = 0.0;  // measured kinematic angles
+    double cam_error_m = 0.0;
+  };
+
+  std::string Validate(const Obstacle& o) const;
+  Track Locate(Crossing& x, const WheelState& state) const;
+  double Invert(const kin::ConfigurationTable& t, bool front_column, double psi,
+                double s_guess) const;
+  std::array<double, 2> Blend(Crossing& x, std::array<double, 2> norm, double dt_s) const;
+  Output Exact(Crossing& x, const Track& tr, const WheelSpeeds& plan, double dt_s);
+  Output Thesis(Crossing& x, const Track& tr, const WheelSpeeds& plan, double dt_s);
+  Output PassThrough(const WheelSpeeds& plan, const std::string& phase) const;
+  void FillStatus(const Crossing& x, const Track& tr, Status* s) const;
+
+  FeedforwardConfig config_;
+  std::optional<Crossing> crossing_;
+};
+
+}  // namespace occ::ff

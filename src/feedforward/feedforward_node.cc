@@ -1,0 +1,89 @@
+#include "feedforward/feedforward_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include "feedforward/feedforward_lcm.h"
+
+namespace occ::ff {
+
+FeedforwardNode::FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config,
+                                 std::string input_channel, std::string output_channel)
+    : lcm_(lcm), controller_(config), output_channel_(std::move(output_channel)) {
+  Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, kControlQueue,
+                                 [this](const occ::wheel_speeds_t& m) { OnPlan(m); });
+  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
+                                [this](const occ::wheel_state_t& m) { OnWheelState(m); });
+  // Announcements are rare and must not be lost behind one another: a longer queue.
+  Subscribe<occ::obstacle_t>(lcm_, channel::kObstacle, 8,
+                             [this](const occ::obstacle_t& m) { OnObstacle(m); });
+  counters_.ready = true;
+  counters_.state = "idle";
+}
+
+void FeedforwardNode::Warn(Throttle& throttle, const std::string& text) {
+  int64_t suppressed = 0;
+  if (throttle.Allow(&suppressed)) {
+    spdlog::warn("feedforward: {} ({} more suppressed)", text, suppressed);
+  }
+}
+
+void FeedforwardNode::OnWheelState(const occ::wheel_state_t& msg) {
+  ++counters_.received;
+  state_ = FromLcm(msg);
+  state_utime_ = msg.utime;
+}
+
+void FeedforwardNode::OnObstacle(const occ::obstacle_t& msg) {
+  ++counters_.received;
+  const Obstacle o = FromLcm(msg);
+  const std::string reason = controller_.Announce(o);
+  if (!reason.empty()) {
+    ++counters_.rejected;
+    Warn(obstacle_log_, "rejected obstacle #" + std::to_string(msg.seq) + " from '" + msg.source +
+                            "' (" + msg.kind + "): " + reason);
+    return;
+  }
+  spdlog::info("feedforward: obstacle {} from '{}' in {:.3f} m, direction {:+d}",
+               FeedforwardController::SpecOf(o), o.source, o.distance_m, o.direction);
+}
+
+void FeedforwardNode::OnPlan(const occ::wheel_speeds_t& msg) {
+  const int64_t t0 = MonotonicUs();
+  ++counters_.received;
+  const double dt_s = last_plan_utime_ < 0 || msg.utime <= last_plan_utime_
+                          ? 0.0
+                          : 1e-6 * (msg.utime - last_plan_utime_);
+  last_plan_utime_ = msg.utime;
+  const WheelState* state = nullptr;
+  const double stale_us = 1e6 * controller_.config().stale_timeout_s;
+  if (state_ && static_cast<double>(msg.utime - state_utime_) <= stale_us) {
+    state = &*state_;
+  } else if (controller_.active()) {
+    ++counters_.stale;
+    Warn(state_log_, "no wheel state within " + std::to_string(stale_us * 1e-3) +
+                         " ms of the plan: plan passes through");
+  }
+  const Output out = controller_.Step(FromLcm(msg), state, dt_s);
+  if (out.plan_rejected) {
+    ++counters_.rejected;
+    Warn(plan_log_, "rejected plan #" + std::to_string(msg.seq) +
+                        ": non-finite or beyond max_plan_speed_m_s: zero, disabled");
+  }
+  if (out.state_unusable && state != nullptr) {
+    ++counters_.rejected;
+    Warn(state_log_, "wheel state invalid or non-finite: plan passes through");
+  }
+  const occ::wheel_speeds_t cmd = ToLcm(out.speeds, msg.seq, msg.utime);
+  lcm_.publish(output_channel_, &cmd);
+  const occ::feedforward_status_t status = ToLcm(out.status, msg.seq, msg.utime);
+  lcm_.publish(channel::kFfStatus, &status);
+  if (out.status.phase != last_phase_) {
+    spdlog::info("feedforward: {} -> {}", last_phase_, out.status.phase);
+    last_phase_ = out.status.phase;
+  }
+  counters_.state = out.status.phase;
+  counters_.last_seq = msg.seq;
+  counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
+}
+
+}  // namespace occ::ff

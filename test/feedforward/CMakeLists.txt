@@ -1,0 +1,1 @@
+occ_test(feedforward_test SOURCES feedforward_controller_test.cc DEPS occ_feedforward_lib)
