@@ -1,0 +1,132 @@
+// The feedforward node on memq://: what comes in on the plan, wheel-state and obstacle
+// channels, and what goes out (set-points and status with the plan's seq/utime).
+#include "feedforward/feedforward_node.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "common/config.h"
+#include "common/robot_config.h"
+#include "feedforward/feedforward_config.h"
+#include "occ/feedforward_status_t.hpp"
+
+namespace occ::ff {
+namespace {
+
+class NodeTest : public ::testing::Test {
+ protected:
+  NodeTest() : lcm_("memq://") {
+    FeedforwardConfig cfg;
+    cfg.smoothing_s = 0.0;
+    node_ = std::make_unique<FeedforwardNode>(lcm_, cfg, channel::kWheelPlan, channel::kWheelFf);
+    Subscribe<occ::wheel_speeds_t>(lcm_, channel::kWheelFf, 100,
+                                   [this](const occ::wheel_speeds_t& m) { out_.push_back(m); });
+    Subscribe<occ::feedforward_status_t>(
+        lcm_, channel::kFfStatus, 100,
+        [this](const occ::feedforward_status_t& m) { status_.push_back(m); });
+  }
+  void Drain() {
+    while (lcm_.handleTimeout(0) > 0) {
+    }
+  }
+  void Tick(int64_t seq, double angle_front, double angle_rear, double v) {
+    occ::wheel_state_t st{};
+    st.seq = seq;
+    st.utime = 1000000 + 2000 * seq;
+    for (int i = 0; i < 4; ++i) {
+      st.angle_rad[i] = IsFront(i) ? angle_front : angle_rear;
+      st.valid[i] = true;
+    }
+    lcm_.publish(channel::kWheelState, &st);
+    Drain();
+    occ::wheel_speeds_t plan{};
+    plan.seq = seq;
+    plan.utime = st.utime;
+    plan.stage = "plan";
+    plan.enable = true;
+    for (double& s : plan.speed_m_s) s = v;
+    lcm_.publish(channel::kWheelPlan, &plan);
+    Drain();
+  }
+  void Announce(const std::string& kind, double gamma_deg, double distance_m) {
+    occ::obstacle_t o{};
+    o.source = "node test";
+    o.kind = kind;
+    o.gamma_deg = gamma_deg;
+    o.distance_m = distance_m;
+    o.direction = 1;
+    lcm_.publish(channel::kObstacle, &o);
+    Drain();
+  }
+
+  lcm::LCM lcm_;
+  std::unique_ptr<FeedforwardNode> node_;
+  std::vector<occ::wheel_speeds_t> out_;
+  std::vector<occ::feedforward_status_t> status_;
+};
+
+TEST_F(NodeTest, PassesThePlanThroughWithItsTickUntilAnAnnouncement) {
+  ASSERT_TRUE(lcm_.good());
+  Tick(7, 0.0, 0.0, 0.01);
+  ASSERT_EQ(out_.size(), 1u);
+  ASSERT_EQ(status_.size(), 1u);
+  EXPECT_EQ(out_[0].seq, 7);
+  EXPECT_EQ(out_[0].utime, 1000000 + 2000 * 7);
+  EXPECT_EQ(out_[0].stage, "feedforward");
+  EXPECT_EQ(out_[0].speed_m_s[2], 0.01);
+  EXPECT_TRUE(out_[0].enable);
+  EXPECT_FALSE(status_[0].active);
+  EXPECT_EQ(status_[0].seq, 7);
+  EXPECT_TRUE(node_->counters().ready);
+}
+
+TEST_F(NodeTest, AnnouncedConcaveEdgeSlowsTheRearPairAtTheKink) {
+  Announce("concave", 90, 0.0);  // the front wheel is at the kink now
+  Tick(1, 0.0, 0.0, 0.01);
+  ASSERT_EQ(status_.size(), 1u);
+  EXPECT_TRUE(status_[0].active);
+  EXPECT_EQ(status_[0].mode, "exact");
+  EXPECT_NEAR(out_[0].speed_m_s[0], 0.01, 1e-15);          // front leads
+  EXPECT_NEAR(out_[0].speed_m_s[3], 0.375 * 0.01, 1e-12);  // rear at r / (a + r)
+  EXPECT_NEAR(status_[0].q_motor, 0.375, 1e-12);
+}
+
+TEST_F(NodeTest, BadAnnouncementIsCountedAndThePlanPassesThrough) {
+  Announce("concave", 45, 0.1);
+  EXPECT_EQ(node_->counters().rejected, 1);
+  Tick(1, 0.0, 0.0, 0.01);
+  EXPECT_FALSE(status_.back().active);
+  EXPECT_EQ(out_.back().speed_m_s[3], 0.01);
+}
+
+TEST(FeedforwardConfig, ShippedFileLoads) {
+  const RobotConfig robot = LoadRobotConfig("config/robot.yaml");
+  const FeedforwardConfig c = LoadConfig("config/feedforward.yaml", robot);
+  EXPECT_EQ(c.mode, Mode::kExact);
+  EXPECT_EQ(c.wheel_radius_m, robot.geometry.wheel_radius_m);
+  EXPECT_NEAR(c.smoothing_s, 0.010, 1e-12);
+}
+
+TEST(FeedforwardConfig, BadValuesNameTheKey) {
+  const RobotConfig robot;
+  const struct {
+    const char* yaml;
+    const char* key;
+  } cases[] = {{"cam: {gain_per_s: -1}", "cam.gain_per_s"},
+               {"mode: fast", "mode"},
+               {"smoothing: {duration_ms: 1000}", "smoothing.duration_ms"},
+               {"limits: {thesis_max_ratio: 0.5}", "limits.thesis_max_ratio"},
+               {"camm: {gain_per_s: 1}", "camm"}};
+  for (const auto& c : cases) {
+    try {
+      ParseConfig(c.yaml, "test.yaml", robot);
+      ADD_FAILURE() << c.yaml << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace occ::ff
