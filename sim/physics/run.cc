@@ -17,6 +17,8 @@ std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double spe
   return t;
 }
 
+constexpr double kCentreSpeedCap = 1e9;
+
 std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s) {
   const RobotConfig& robot = sim.robot();
   const double r = robot.geometry.wheel_radius_m;
@@ -25,7 +27,10 @@ std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double sp
   const double front = j.ds_front / r + j.dpitch;
   const double rear = j.ds_rear / r + j.dpitch;
   const double lead = std::max(std::abs(front), std::abs(rear));
-  const double scale = speed_m_s / r * robot.gear_ratio / lead;
+  // The faster motor turns at speed/r, but the mean centre speed dsigma/dt is capped at
+  // twice the drive speed (DESIGN.md §6: at a convex apex the body would otherwise race).
+  const double sigma_rate = std::min(speed_m_s / r / lead, kCentreSpeedCap * speed_m_s);
+  const double scale = sigma_rate * robot.gear_ratio;
   std::array<double, kNumWheels> t{};
   for (int i = 0; i < kNumWheels; ++i) {
     t[i] = robot.motor_sign[i] * scale * (IsFront(i) ? front : rear);

@@ -585,6 +585,7 @@ EnergyBalance Simulator::energy() const {
 }
 
 double Simulator::time_s() const { return double(impl_->time_ns) * 1e-9; }
+double Simulator::tick_s() const { return double(impl_->tick_ns) * 1e-9; }
 int64_t Simulator::rejected_commands() const { return impl_->rejected; }
 bool Simulator::finished() const { return impl_->pose.s_rear_m >= impl_->track.end_s_m; }
 const std::array<MotorInstance, kNumWheels>& Simulator::motors() const { return impl_->motors; }

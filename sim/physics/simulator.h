@@ -112,6 +112,7 @@ class Simulator {
   Truth truth() const;
   EnergyBalance energy() const;
   double time_s() const;
+  double tick_s() const;
   int64_t rejected_commands() const;
   // The rear wheel centre has passed the track's end.
   bool finished() const;

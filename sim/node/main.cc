@@ -1,0 +1,79 @@
+// occ_sim: the physics simulator behind the motor bridge's LCM interface.
+//
+//   in:  OCC_MOTOR_CMD (motor speed targets, seq of the tick they answer)
+//   out: OCC_MOTOR_STATE (exactly as the bridge), OCC_SIM_TRUTH (ground truth),
+//        OCC_OBSTACLE (the track's announcements), OCC_HEALTH
+//   --mode lockstep: advance when the command for the last tick arrives; realtime: wall clock.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+
+#include "common/config.h"
+#include "common/node.h"
+#include "sim/node/sim_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"OCC physics simulator: publishes OCC_MOTOR_STATE like the motor bridge"};
+  std::string track_file, robot_file = "config/robot.yaml", mode = "realtime", lcm_url;
+  double rate_hz = 500.0, duration_s = 0.0, substep_s = 0.0005;
+  uint64_t seed = 1;
+  bool announce = true;
+  int timeout_ms = 1000;
+  app.add_option("--track", track_file, "track file (sim/tracks/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
+  app.add_option("--mode", mode, "realtime (wall clock) or lockstep (advance on each command)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}));
+  app.add_option("--rate-hz", rate_hz, "motor-state tick rate (default 500, the CAN default)")
+      ->check(CLI::Range(10.0, 10000.0));
+  app.add_option("--seed", seed, "seed of the per-motor spread and the sensor noise");
+  app.add_option(
+         "--duration-s", duration_s,
+         "simulated seconds to run (default 0: until the rear wheel passes the track's end)")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback ttl=0)");
+  app.add_option("--announce-obstacles", announce,
+                 "publish the track's obstacle announcements on OCC_OBSTACLE (true/false)");
+  app.add_option("--lockstep-timeout-ms", timeout_ms,
+                 "lockstep: wait this long for a command, then keep the last one (counted)")
+      ->check(CLI::Range(1, 600000));
+  app.add_option("--substep-s", substep_s, "maximum integration substep")
+      ->check(CLI::Range(1e-6, 0.01));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
+    const occ::sim::Track track = occ::sim::LoadTrack(track_file);
+    occ::sim::SimOptions so;
+    so.tick_s = 1.0 / rate_hz;
+    so.max_substep_s = substep_s;
+    so.seed = seed;
+    occ::sim::Simulator sim(robot, track, so);
+    lcm::LCM lcm(occ::ResolveLcmUrl(lcm_url));
+    if (!lcm.good()) {
+      spdlog::error("occ_sim: cannot open LCM at {}", occ::ResolveLcmUrl(lcm_url));
+      return 1;
+    }
+    occ::sim::SimNodeOptions no;
+    no.mode = mode == "lockstep" ? occ::sim::Mode::kLockstep : occ::sim::Mode::kRealtime;
+    no.duration_s = duration_s;
+    no.announce_obstacles = announce;
+    no.lockstep_timeout = std::chrono::milliseconds(timeout_ms);
+    no.track_name = std::filesystem::path(track_file).filename().string();
+    occ::sim::SimNode node(&lcm, &sim, no);
+    spdlog::info("occ_sim: {} on {} at {} Hz ({}), seed {}", robot_file, track_file, rate_hz, mode,
+                 seed);
+    const int rc = node.Run(occ::InstallStopSignals());
+    const occ::sim::Truth t = sim.truth();
+    spdlog::info(
+        "occ_sim: stopped at {:.3f} s simulated, front s = {:.1f} mm, {} commands, {} rejected, "
+        "{} lockstep timeouts{}",
+        sim.time_s(), t.s_front_m * 1e3, node.counters().received, node.counters().rejected,
+        node.timeouts(), t.detached ? ", THE ROBOT FELL OFF (a normal force went negative)" : "");
+    return rc;
+  } catch (const std::exception& e) {
+    spdlog::error("occ_sim: {}", e.what());
+    return 2;
+  }
+}

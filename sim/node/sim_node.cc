@@ -1,0 +1,140 @@
+#include "sim/node/sim_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <thread>
+
+#include "occ/obstacle_t.hpp"
+
+namespace occ::sim {
+
+SimNode::SimNode(lcm::LCM* lcm, Simulator* sim, const SimNodeOptions& options)
+    : lcm_(lcm), sim_(sim), options_(options) {
+  edges_ = CornerEdges(sim->path(), sim->robot().geometry.wheel_distance_m);
+  announced_.assign(sim->track().obstacles.size(), false);
+  Subscribe<occ::motor_cmd_t>(*lcm_, channel::kMotorCmd, kControlQueue,
+                              [this](const occ::motor_cmd_t& m) { OnCommand(m); });
+  counters_.ready = true;
+  counters_.state = options.mode == Mode::kLockstep ? "lockstep" : "realtime";
+}
+
+void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
+  ++counters_.received;
+  const MotorCommand c = FromLcm(msg);
+  for (double v : c.velocity_rad_s) {
+    if (!std::isfinite(v)) {
+      // Rejected here and counted; the drives keep their previous targets (STYLE.md 6).
+      ++counters_.rejected;
+      int64_t suppressed = 0;
+      if (log_throttle_.Allow(&suppressed)) {
+        spdlog::warn("sim: motor command seq {} has a non-finite speed: rejected ({} more)", c.seq,
+                     suppressed);
+      }
+      command_.seq = c.seq;  // it answers the tick, the targets stay
+      return;
+    }
+  }
+  if (c.seq < command_.seq) ++counters_.stale;
+  command_ = c;
+}
+
+void SimNode::PublishTick() {
+  const SensorReadings& r = sim_->sensors();
+  const occ::motor_state_t state = ToLcm(r);
+  lcm_->publish(channel::kMotorState, &state);
+  const Truth truth = sim_->truth();
+  const occ::sim_truth_t t = ToLcm(truth, sim_->energy(), r.utime_us, r.seq);
+  lcm_->publish(channel::kSimTruth, &t);
+  if (options_.announce_obstacles) AnnounceObstacles(truth);
+  counters_.last_seq = r.seq;
+}
+
+void SimNode::AnnounceObstacles(const Truth& truth) {
+  const auto& obstacles = sim_->track().obstacles;
+  for (size_t k = 0; k < obstacles.size(); ++k) {
+    const ObstacleAnnouncement& o = obstacles[k];
+    if (announced_[k] || o.edge >= static_cast<int>(edges_.size())) continue;
+    const double distance = edges_[o.edge].begin_s_m - truth.s_front_m;
+    if (distance > o.announce_distance_m) continue;
+    occ::obstacle_t m;
+    m.utime = sim_->sensors().utime_us;
+    m.seq = obstacle_seq_++;
+    m.source = "track:" + options_.track_name;
+    m.kind = o.kind;
+    m.gamma_deg = o.gamma_deg;
+    m.size_m = o.size_m;
+    m.spec = o.kind == "spec" ? o.spec : sim_->track().spec;
+    m.distance_m = std::max(0.0, distance);
+    m.direction = 1;
+    lcm_->publish(channel::kObstacle, &m);
+    announced_[k] = true;
+  }
+}
+
+void SimNode::PublishHealth(bool force) {
+  const int64_t now = MonotonicUs();
+  if (!force && now < next_health_us_) return;
+  next_health_us_ = now + 100000;
+  counters_.dropped = sim_->rejected_commands();
+  const occ::health_t h = ToLcm("sim", counters_, WallUs());
+  lcm_->publish(channel::kHealth, &h);
+}
+
+bool SimNode::Done() const {
+  if (options_.duration_s > 0) return sim_->time_s() >= options_.duration_s - 1e-9;
+  return sim_->finished();
+}
+
+// Lockstep: handles messages until the command answering `seq` arrives.
+bool SimNode::WaitForCommand(int64_t seq, const std::atomic<bool>& stop) {
+  const int64_t deadline = MonotonicUs() + options_.lockstep_timeout.count() * 1000;
+  while (command_.seq < seq && !stop.load()) {
+    const int64_t left_ms = (deadline - MonotonicUs()) / 1000;
+    if (left_ms <= 0) return false;
+    lcm_->handleTimeout(static_cast<int>(std::min<int64_t>(left_ms, 100)));
+    PublishHealth(false);
+  }
+  return command_.seq >= seq;
+}
+
+int SimNode::Run(const std::atomic<bool>& stop) {
+  PublishTick();
+  PublishHealth(true);
+  const int64_t tick_us = static_cast<int64_t>(std::llround(sim_->tick_s() * 1e6));
+  int64_t next_tick_us = MonotonicUs();
+  while (!stop.load() && !Done()) {
+    const int64_t seq = sim_->sensors().seq;
+    if (options_.mode == Mode::kLockstep) {
+      if (!WaitForCommand(seq, stop)) {
+        if (stop.load()) break;
+        ++timeouts_;
+        ++counters_.stale;
+        int64_t suppressed = 0;
+        if (log_throttle_.Allow(&suppressed)) {
+          spdlog::warn(
+              "sim: no motor command for tick {} within {} ms: keeping the last one ({} more)", seq,
+              options_.lockstep_timeout.count(), suppressed);
+        }
+      }
+    } else {
+      next_tick_us += tick_us;
+      while (!stop.load()) {
+        const int64_t left_us = next_tick_us - MonotonicUs();
+        if (left_us <= 0) break;
+        lcm_->handleTimeout(static_cast<int>(std::max<int64_t>(1, left_us / 1000)));
+        PublishHealth(false);
+      }
+    }
+    const int64_t t0 = MonotonicUs();
+    sim_->Step(command_.velocity_rad_s, command_.enable);
+    counters_.RecordStep(double(MonotonicUs() - t0));
+    PublishTick();
+    PublishHealth(false);
+  }
+  counters_.state = "finished";
+  PublishHealth(true);
+  return 0;
+}
+
+}  // namespace occ::sim

@@ -1,0 +1,61 @@
+// The simulator behind the motor bridge's LCM interface (DESIGN.md §3).
+//
+//   OCC_MOTOR_CMD (seq k) --> Simulator::Step --> OCC_MOTOR_STATE (seq k+1)
+//                                             --> OCC_SIM_TRUTH, OCC_OBSTACLE (track), OCC_HEALTH
+// lockstep: tick k+1 is computed only when the command for tick k arrives (or after a
+// reported, counted timeout, keeping the last command). realtime: one tick per period of
+// the wall clock with the newest command.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <vector>
+
+#include "common/node.h"
+#include "sim/node/sim_lcm.h"
+#include "sim/physics/simulator.h"
+
+namespace occ::sim {
+
+enum class Mode { kRealtime, kLockstep };
+
+struct SimNodeOptions {
+  Mode mode = Mode::kRealtime;
+  double duration_s = 0.0;  // simulated seconds; 0 = until the track's end is reached
+  bool announce_obstacles = true;
+  std::chrono::milliseconds lockstep_timeout{1000};
+  std::string track_name;  // for obstacle_t.source ("track:<file>")
+};
+
+class SimNode {
+ public:
+  SimNode(lcm::LCM* lcm, Simulator* sim, const SimNodeOptions& options);
+  // Runs until `stop`, the duration or the track's end. Returns the exit code.
+  int Run(const std::atomic<bool>& stop);
+  const HealthCounters& counters() const { return counters_; }
+  int64_t timeouts() const { return timeouts_; }
+
+ private:
+  void OnCommand(const occ::motor_cmd_t& msg);
+  void PublishTick();
+  void AnnounceObstacles(const Truth& truth);
+  void PublishHealth(bool force);
+  bool Done() const;
+  bool WaitForCommand(int64_t seq, const std::atomic<bool>& stop);
+
+  lcm::LCM* lcm_;
+  Simulator* sim_;
+  SimNodeOptions options_;
+  HealthCounters counters_;
+  MotorCommand command_;  // newest accepted command
+  int64_t timeouts_ = 0;
+  int64_t obstacle_seq_ = 0;
+  std::vector<bool> announced_;
+  std::vector<EdgeSpan> edges_;
+  int64_t next_health_us_ = 0;
+  Throttle log_throttle_;
+};
+
+}  // namespace occ::sim
