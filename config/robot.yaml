@@ -26,7 +26,8 @@ gear_ratio: 264.0           # [thesis] motor:wheel = 198 * 16/12
 gear_efficiency: 0.65       # 3-stage planetary (~0.66) times one spur stage (~0.97)
 # The same efficiency applies in both power directions: driving, the wheel gets eta * N * the
 # motor torque; back-driven, the motor gets eta / N * the wheel torque. The blend between
-# the two is smooth over this power (1 mW, far below the ~0.1 W a wheel takes at 10 mm/s).
+# the two is smooth over this power, as P / (|P| + P_s) (1 mW, far below the ~0.1 W a wheel
+# takes at 10 mm/s).
 gear_efficiency_smoothing_w: 0.001
 # Torsional compliance between gearhead output and wheel (shaft, couplings, backlash
 # taken as linear): 40 N m/rad winds up 0.1 rad at the 4 N m rating, typical for a
@@ -51,7 +52,7 @@ motor:
   rotor_inertia_kg_m2: 3.8e-7
   viscous_friction_nm_s_rad: 1.0e-6
   coulomb_friction_nm: 0.4e-3
-  # Coulomb friction regularised as tau_c * w / sqrt(w^2 + w_s^2): 2 rad/s at the motor is
+  # Coulomb friction regularised as tau_c * w / (|w| + w_s): 2 rad/s at the motor is
   # 0.0076 rad/s at the wheel, 0.2 mm/s at the rim, far below the drive speeds.
   coulomb_smoothing_rad_s: 2.0
 

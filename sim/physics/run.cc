@@ -43,7 +43,7 @@ RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_tim
   RunResult out;
   const RobotConfig& robot = sim->robot();
   const std::array<double, kNumWheels> start = sim->sensors().position_rad;
-  const double path0 = sim->truth().path_length_m;
+  const Truth start_truth = sim->truth();
   double best_s = sim->truth().s_front_m, best_time = sim->time_s();
   const auto wall0 = std::chrono::steady_clock::now();
   const double t0 = sim->time_s();
@@ -78,7 +78,12 @@ RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_tim
   for (int i = 0; i < kNumWheels; ++i) {
     out.motor_travel_rad[i] = sim->sensors().position_rad[i] - start[i];
   }
-  out.real_distance_m = sim->truth().path_length_m - path0;
+  // Net wheel-centre travel along the profile, as the thesis gets d_real from the
+  // measured displacement and the obstacle geometry (Table D.1); the ground-truth
+  // path_length_m integrates |v| and also counts back-and-forth motion.
+  const Truth end_truth = sim->truth();
+  out.real_distance_m = 0.5 * (end_truth.s_front_m - start_truth.s_front_m) +
+                        0.5 * (end_truth.s_rear_m - start_truth.s_rear_m);
   return out;
 }
 

@@ -29,7 +29,7 @@ struct RunResult {
   std::vector<MeasureSample> samples;
   std::vector<Truth> truths;                          // one per tick, if requested
   std::array<double, kNumWheels> motor_travel_rad{};  // from the published positions
-  double real_distance_m = 0.0;
+  double real_distance_m = 0.0;  // net wheel-centre travel along the path (Table D.1's d_real)
   bool finished = false;
   bool stalled = false;  // no forward progress for 5 s
   double wall_s = 0.0;

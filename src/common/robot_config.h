@@ -32,7 +32,7 @@ struct MotorParams {
   double rotor_inertia_kg_m2 = 3.8e-7;   // rotor plus first gear stage
   double viscous_friction_nm_s_rad = 1.0e-6;
   double coulomb_friction_nm = 0.4e-3;
-  double coulomb_smoothing_rad_s = 2.0;  // Coulomb friction = tau_c * w / sqrt(w^2 + this^2)
+  double coulomb_smoothing_rad_s = 2.0;  // Coulomb friction = tau_c * w / (|w| + this)
 };
 
 // Relative one-sigma spread of each motor's parameters around the nominal ones.
