@@ -68,12 +68,13 @@ void GamepadNode::TryOpen(int64_t now_us) {
                     config_.reconnect_period_s);
     }
     reported_missing_ = true;
-    counters_.state = "no device";
+    counters_.state = unplugged_ ? "unplugged" : "no device";
     return;
   }
   spdlog::info("teleop: gamepad '{}' on {}: hold the deadman button to drive", device_->name(),
                config_.device);
   reported_missing_ = false;
+  unplugged_ = false;
   counters_.state = "running";
 }
 
@@ -88,6 +89,7 @@ void GamepadNode::OnReadable() {
   device_.reset();
   mapper_.Reset();
   reported_missing_ = true;
+  unplugged_ = true;
   counters_.state = "unplugged";
   PublishStop();
 }

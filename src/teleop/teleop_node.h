@@ -66,6 +66,7 @@ class GamepadNode {
   int64_t next_open_us_ = 0;
   int64_t seq_ = 0;
   bool reported_missing_ = false;
+  bool unplugged_ = false;  // lost after being open: health says "unplugged" until reopened
 };
 
 class KeyboardNode {

@@ -13,3 +13,15 @@ add_test(NAME teleop_smoke_bad_mission
          COMMAND sh -c "printf 'segments:\\n  - {linear_speed_m_s: 0.02}\\n' > $<TARGET_FILE_DIR:occ_teleop>/bad_mission.yaml; $<TARGET_FILE:occ_teleop> --lcm-url memq:// --source mission --mission $<TARGET_FILE_DIR:occ_teleop>/bad_mission.yaml 2>&1 | grep -q 'bad_mission.yaml: segments\\[0\\].duration_s'"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(teleop_smoke_bad_mission PROPERTIES LABELS unit TIMEOUT 30)
+
+# A real kernel input device: uinput pad read by GamepadNode through libevdev, inside
+# QEMU (DESIGN.md §5; this machine's kernel has no uinput). Skips (77) without QEMU,
+# busybox-static or a downloadable kernel package.
+add_executable(teleop_uinput_pad_check uinput_pad_check.cc)
+target_link_libraries(teleop_uinput_pad_check PRIVATE occ_teleop_lib)
+occ_target_defaults(teleop_uinput_pad_check)
+add_test(NAME teleop_gamepad_uinput_in_qemu
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gamepad_vm_test.sh ${PROJECT_BINARY_DIR}/qemu-cache
+                 $<TARGET_FILE:teleop_uinput_pad_check>)
+set_tests_properties(teleop_gamepad_uinput_in_qemu PROPERTIES LABELS integration TIMEOUT 300
+                     SKIP_RETURN_CODE 77)
