@@ -21,25 +21,51 @@ double ChordError(const kin::OffsetPath& path, double sigma_m, double d_m, doubl
   return (path.Point(sigma_m + 0.5 * d_m) - path.Point(sigma_m - 0.5 * d_m)).norm() - a_m;
 }
 
+// Root of the chord error in [lo, hi] (g(lo) < 0 <= g(hi)) by the Illinois variant of
+// regula falsi, to 1e-13 m.
+double RefineSeparation(const kin::OffsetPath& path, double sigma_m, double a_m, double lo,
+                        double hi) {
+  double g_lo = ChordError(path, sigma_m, lo, a_m), g_hi = ChordError(path, sigma_m, hi, a_m);
+  int side = 0;
+  for (int k = 0; k < 100 && hi - lo > 1e-13; ++k) {
+    const double x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    const double g = ChordError(path, sigma_m, x, a_m);
+    if (g < 0.0) {
+      lo = x;
+      g_lo = g;
+      if (side == -1) g_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = x;
+      g_hi = g;
+      if (side == 1) g_lo *= 0.5;
+      side = 1;
+    }
+    if (std::abs(g) < 1e-14) return x;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // Smallest arc separation whose chord is a (a chord is never longer than its arc, so
-// the root is >= a). Bracketed by a forward scan, then bisection to 1e-12 m.
-double SolveSeparation(const kin::OffsetPath& path, double sigma_m, double a_m) {
-  double lo = a_m;
-  if (ChordError(path, sigma_m, lo, a_m) >= -1e-13) return lo;
-  double hi = lo;
+// the root is >= a). `guess` (the previous row's separation, or a) brackets it when the
+// step is small; otherwise a forward scan from a does.
+double SolveSeparation(const kin::OffsetPath& path, double sigma_m, double a_m, double guess,
+                       double max_change) {
+  if (ChordError(path, sigma_m, a_m, a_m) >= -1e-13) return a_m;
+  const double lo = std::max(a_m, guess - max_change), hi = guess + max_change;
+  if (ChordError(path, sigma_m, lo, a_m) < 0.0 && ChordError(path, sigma_m, hi, a_m) >= 0.0) {
+    return RefineSeparation(path, sigma_m, a_m, lo, hi);
+  }
+  double scan_lo = a_m, scan_hi = a_m;
   const double scan = 0.01 * a_m;
-  while (ChordError(path, sigma_m, hi, a_m) < 0.0) {
-    lo = hi;
-    hi += scan;
-    if (hi > 4.0 * a_m) {
+  while (ChordError(path, sigma_m, scan_hi, a_m) < 0.0) {
+    scan_lo = scan_hi;
+    scan_hi += scan;
+    if (scan_hi > 4.0 * a_m) {
       throw kin::ProfileError(Where(path, sigma_m) + ": no rigid configuration (chord < a)");
     }
   }
-  while (hi - lo > 1e-12) {
-    const double mid = 0.5 * (lo + hi);
-    (ChordError(path, sigma_m, mid, a_m) < 0.0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return RefineSeparation(path, sigma_m, a_m, scan_lo, scan_hi);
 }
 
 BodyPose Lerp(const BodyPose& a, const BodyPose& b, double w) {
@@ -85,7 +111,7 @@ BodyPose Extrapolate(const BodyPose& end, double ds) {
 
 BodyTable::BodyTable(const kin::OffsetPath& path, const BodyParamsForTable& params,
                      double s_front_begin_m, double s_rear_end_m, double step_m)
-    : step_m_(step_m) {
+    : step_m_(step_m), inv_step_(1.0 / step_m) {
   const double a = params.wheel_distance_m;
   const double sigma0 = s_front_begin_m - 0.5 * a;  // robot starts on the straight first plate
   const double sigma1 = s_rear_end_m + 0.5 * a;     // and ends on the straight last plate
@@ -95,11 +121,12 @@ BodyTable::BodyTable(const kin::OffsetPath& path, const BodyParamsForTable& para
   const size_t n = static_cast<size_t>(std::ceil((sigma1 - sigma0) / step_m)) + 1;
   rows_.resize(n);
   const double w_front = params.l_rear_m / (params.l_front_m + params.l_rear_m);
-  double last_pitch = 0.0;
+  double last_pitch = 0.0, d = a;
   for (size_t j = 0; j < n; ++j) {
     BodyPose& r = rows_[j];
     r.sigma_m = sigma0 + step_m * double(j);
-    const double d = SolveSeparation(path, r.sigma_m, a);
+    // |d(separation)/dsigma| <= 2 while neither centre backs up.
+    d = SolveSeparation(path, r.sigma_m, a, d, 2.5 * step_m);
     r.s_front_m = r.sigma_m + 0.5 * d;
     r.s_rear_m = r.sigma_m - 0.5 * d;
     r.p_front = path.Point(r.s_front_m);
@@ -153,7 +180,7 @@ BodyPose BodyTable::At(double sigma_m) const {
 }
 
 BodyJacobians BodyTable::JacobiansAt(double sigma_m) const {
-  const double x = (sigma_m - rows_.front().sigma_m) / step_m_;
+  const double x = (sigma_m - rows_.front().sigma_m) * inv_step_;
   const size_t last = rows_.size() - 1;
   size_t j = 0;
   double w = 0.0;

@@ -73,6 +73,7 @@ class BodyTable {
  private:
   std::vector<BodyPose> rows_;
   double step_m_ = 0.0;
+  double inv_step_ = 0.0;
 };
 
 }  // namespace occ::sim

@@ -297,6 +297,8 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
   double q_sigma = robot.mass_kg * gravity.dot(jac.dcom);
   double q_yaw = 0.0;
   double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
+  double inv_speed = 0.0, rolling_sign = 0.0;
+  // Wheel order FL, FR, RR, RL: 0/1 are the front pair, 2/3 the rear pair.
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorConstants& m = q.motor[i];
     const double jac_i = front[i] ? jac.ds_front : jac.ds_rear;
@@ -304,9 +306,11 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
     const double omega = s[kOmega + i];
     const double normal = normal_n[i];
     // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
-    const double inv_speed = 1.0 / std::sqrt(v * v + q.creep_speed2);
-    const double rolling_sign =
-        q.shared_sqrt ? v * inv_speed : Smooth(v, robot.contact.rolling_smoothing_m_s);
+    // Without yaw both wheels of a pair have the same ground speed: one sqrt per pair.
+    if (i == 0 || i == 2 || yaw_rate != 0.0) {
+      inv_speed = 1.0 / std::sqrt(v * v + q.creep_speed2);
+      rolling_sign = q.shared_sqrt ? v * inv_speed : Smooth(v, robot.contact.rolling_smoothing_m_s);
+    }
     const double rolling = q.rolling * normal * rolling_sign;
     const double a = q.k * s[kDelta + i] + q.c * (omega * q.inv_gear - pitch_rate - v * q.inv_r);
     const double creep = q.creep * inv_speed;
