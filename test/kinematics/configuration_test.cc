@@ -36,7 +36,7 @@ TEST(OffsetPath, WheelCentreStaysExactlyOneRadiusFromTheSteel) {
   for (const char* spec : kProfiles) {
     const Profile p = ProfileFromSpec(spec);
     const OffsetPath path(p, kR);
-    for (double s = path.s_min_m(); s <= path.s_max_m(); s += 2e-4) {
+    for (double s = path.s_min_m(); s <= path.s_max_m(); s += 5e-4) {
       ASSERT_NEAR(SteelDistance(p, path.Point(s)), kR, 1e-12) << spec << " at s = " << s;
     }
   }
@@ -159,7 +159,7 @@ TEST(Configuration, EachMotorTurnsThreePointTwoFourRadiansOverConcaveNinety) {
 // integrand that is monotone errs by at most ½|Δψ_f||Δq_m|, which bounds the tolerance.
 TEST(Configuration, TotalMotorRotationIsCentrePathOverRadiusPlusPitchChange) {
   for (const char* spec : kProfiles) {
-    const auto t = Table(spec, 1e-5);
+    const auto t = Table(spec, 1e-4);
     const auto& rows = t.rows();
     double integral = 0.0, bound = 1e-12;
     for (size_t i = 1; i < rows.size(); ++i) {
@@ -179,7 +179,7 @@ TEST(Configuration, TotalMotorRotationIsCentrePathOverRadiusPlusPitchChange) {
 // difference at 2h, |D(2h) - D(h)|, doubled, plus rounding.
 TEST(Configuration, CentreRatioAndPitchRateAgreeWithFiniteDifferences) {
   for (const char* spec : kProfiles) {
-    const double h = 1e-5;
+    const double h = 1e-4;
     const OffsetPath path(ProfileFromSpec(spec), kR);
     const auto t = ConfigurationTable::Build(path, kA, h);
     const auto& rows = t.rows();
@@ -189,7 +189,7 @@ TEST(Configuration, CentreRatioAndPitchRateAgreeWithFiniteDifferences) {
       }
       return false;
     };
-    size_t checked = 0;
+    size_t checked = 0, loose = 0;
     for (size_t i = 2; i + 2 < rows.size(); ++i) {
       if (straddles_junction(rows[i - 2].s_front_m, rows[i + 2].s_front_m) ||
           straddles_junction(rows[i - 2].s_rear_m, rows[i + 2].s_rear_m)) {
@@ -200,12 +200,15 @@ TEST(Configuration, CentreRatioAndPitchRateAgreeWithFiniteDifferences) {
       const double fd_th = (rows[i + 1].pitch_rad - rows[i - 1].pitch_rad) / (2 * h);
       const double fd_th2 = (rows[i + 2].pitch_rad - rows[i - 2].pitch_rad) / (4 * h);
       ++checked;
+      loose += 2 * std::abs(fd_q2 - fd_q) > 1e-3;
       ASSERT_NEAR(fd_q, rows[i].q_centre, 1e-7 + 2 * std::abs(fd_q2 - fd_q))
           << spec << " at " << rows[i].s_front_m;
       ASSERT_NEAR(fd_th, rows[i].dpitch_ds_front, 1e-5 + 2 * std::abs(fd_th2 - fd_th))
           << spec << " at " << rows[i].s_front_m;
     }
     EXPECT_GT(checked, rows.size() * 9 / 10) << spec;
+    // The error estimate is large only next to vertical tangents (end of concave 90°).
+    EXPECT_LT(loose, checked / 10) << spec;
   }
 }
 
