@@ -18,3 +18,8 @@ stop_angular_decel_rad_s2: 2.0
 
 # A teleop command older than this (tick clock) is stale: ramp to zero. 0 = off.
 teleop_timeout_s: 0.5
+
+# Lockstep with a mission on the tick clock (src/planar_control/README.md): a tick waits at
+# most this long (wall clock) for the teleop's command stamped with it, which makes lockstep
+# runs deterministic. 0 = never wait.
+teleop_sync_wait_s: 0.05

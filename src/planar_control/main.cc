@@ -31,9 +31,7 @@ int Run(const Flags& flags) {
   occ::planar::PlanarNode node(lcm, config);
   spdlog::info("planar_control: running (w_front {} m, w_rear {} m, teleop timeout {} s)",
                config.w_front_m, config.w_rear_m, config.teleop_timeout_s);
-  occ::RunOptions options;
-  options.node_name = "planar_control";
-  return occ::RunNode(lcm, node.counters(), options);
+  return occ::planar::RunPlanarNode(lcm, node);
 }
 
 }  // namespace

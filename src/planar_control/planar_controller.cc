@@ -21,6 +21,8 @@ PlanarConfig ReadPlanarConfig(const ConfigReader& c, const RobotConfig& robot) {
       c.GetDouble("stop_angular_decel_rad_s2", Range::Closed(1e-3, 100.0));
   p.teleop_timeout_s = c.GetDouble("teleop_timeout_s", Range::Closed(0.0, 60.0));
   p.max_step_s = c.GetDouble("max_step_s", p.max_step_s, Range::Closed(1e-4, 1.0));
+  p.teleop_sync_wait_s =
+      c.GetDouble("teleop_sync_wait_s", p.teleop_sync_wait_s, Range::Closed(0.0, 10.0));
   c.Finish();
   return p;
 }

@@ -31,6 +31,9 @@ struct PlanarConfig {
   double teleop_timeout_s = 0.5;
   // Upper bound on the dt of one step, so a gap in the ticks cannot jump the speeds.
   double max_step_s = 0.05;
+  // Lockstep with a tick-clock teleop (planar_node.h): how long (wall clock) a tick may
+  // wait for the teleop's command stamped with it; 0 = never wait.
+  double teleop_sync_wait_s = 0.05;
 };
 
 // Loads config/planar_control.yaml; geometry comes from the robot config.

@@ -1,6 +1,9 @@
 #include "planar_control/planar_node.h"
 
+#include <poll.h>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
 
 #include "planar_control/planar_lcm.h"
 
@@ -19,7 +22,15 @@ PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config) : lcm_(lcm), c
 
 void PlanarNode::OnTeleop(const occ::teleop_t& msg) {
   ++counters_.received;
-  if (controller_.SetCommand(FromLcm(msg), last_tick_utime_)) return;
+  const bool accepted = controller_.SetCommand(FromLcm(msg), last_tick_utime_);
+  teleop_stamp_ = msg.utime;
+  teleop_tick_locked_ = last_tick_utime_ >= 0 && msg.utime == last_tick_utime_;
+  if (pending_ && msg.utime >= pending_->utime) {
+    const occ::wheel_state_t tick = *pending_;
+    pending_.reset();
+    Process(tick);
+  }
+  if (accepted) return;
   ++counters_.rejected;
   int64_t suppressed = 0;
   if (reject_log_.Allow(&suppressed)) {
@@ -34,14 +45,48 @@ void PlanarNode::OnTeleop(const occ::teleop_t& msg) {
 }
 
 void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
-  const int64_t t0 = MonotonicUs();
   ++counters_.received;
   if (last_tick_utime_ >= 0 && msg.utime <= last_tick_utime_) {
     ++counters_.rejected;  // out of order or repeated tick
     return;
   }
-  const double dt_s = last_tick_utime_ < 0 ? 0.0 : 1e-6 * (msg.utime - last_tick_utime_);
   last_tick_utime_ = msg.utime;
+  if (pending_) {  // a newer tick while waiting (not lockstep): plan the old one now
+    const occ::wheel_state_t tick = *pending_;
+    pending_.reset();
+    ++counters_.dropped;
+    Process(tick);
+  }
+  const bool wait = teleop_tick_locked_ && controller_.config().teleop_sync_wait_s > 0.0 &&
+                    teleop_stamp_ < msg.utime;
+  if (!wait) {
+    Process(msg);
+    return;
+  }
+  pending_ = msg;
+  pending_deadline_us_ =
+      MonotonicUs() + static_cast<int64_t>(1e6 * controller_.config().teleop_sync_wait_s);
+}
+
+void PlanarNode::OnWall(int64_t now_us) {
+  if (!pending_ || now_us < pending_deadline_us_) return;
+  spdlog::warn(
+      "planar_control: no teleop command for tick {} within {} ms: planning with the newest "
+      "one and no longer waiting for the teleop",
+      pending_->seq, 1e3 * controller_.config().teleop_sync_wait_s);
+  teleop_tick_locked_ = false;
+  ++counters_.dropped;
+  const occ::wheel_state_t tick = *pending_;
+  pending_.reset();
+  Process(tick);
+}
+
+void PlanarNode::Process(const occ::wheel_state_t& msg) {
+  const int64_t t0 = MonotonicUs();
+  const double dt_s = processed_tick_utime_ < 0
+                          ? 0.0
+                          : static_cast<double>(msg.utime - processed_tick_utime_) / 1e6;
+  processed_tick_utime_ = msg.utime;
   const PlanarOutput out = controller_.Step(msg.utime, dt_s);
   const occ::wheel_speeds_t plan = ToLcm(out, msg.seq, msg.utime);
   lcm_.publish(channel::kWheelPlan, &plan);
@@ -63,6 +108,30 @@ void PlanarNode::LogState(CommandState state) {
     spdlog::info("planar_control: {} -> {}", ToString(last_state_), ToString(state));
   }
   last_state_ = state;
+}
+
+int RunPlanarNode(lcm::LCM& lcm, PlanarNode& node) {
+  std::atomic<bool>& stop = InstallStopSignals();
+  constexpr int64_t kHealthPeriodUs = 100000;
+  int64_t next_health_us = MonotonicUs();
+  while (!stop.load()) {
+    const int64_t now = MonotonicUs();
+    node.OnWall(now);
+    if (now >= next_health_us) {
+      const occ::health_t h = ToLcm("planar_control", node.counters(), WallUs());
+      lcm.publish(channel::kHealth, &h);
+      next_health_us = now + kHealthPeriodUs;
+    }
+    int64_t until = next_health_us;
+    if (node.deadline_us() >= 0) until = std::min(until, node.deadline_us());
+    // Round up so that a deadline is not polled for in a busy loop.
+    const int wait_ms = static_cast<int>(std::max<int64_t>(0, (until - now + 999) / 1000));
+    pollfd pfd{lcm.getFileno(), POLLIN, 0};
+    if (poll(&pfd, 1, wait_ms) > 0) {
+      if (lcm.handleTimeout(0) < 0) return 1;
+    }
+  }
+  return 0;
 }
 
 }  // namespace occ::planar

@@ -4,9 +4,20 @@
 // with the utime of the newest tick seen (not with teleop_t.utime, which the teleop
 // source stamps from its own clock: the wall clock for a gamepad, the tick clock for a
 // mission), so staleness is measured in tick time in lockstep simulation and on the robot.
+//
+// Lockstep with a tick-clock teleop: a mission on --clock ticks answers every wheel-state
+// tick with a command stamped with that tick's utime. Once the newest command carries the
+// utime of the newest tick (the teleop is "tick-locked"), each tick waits until the
+// teleop's command for it has arrived, at most teleop_sync_wait_s of wall time, so the
+// command a tick uses does not depend on process scheduling: a lockstep run is
+// deterministic. A tick that times out is planned with the newest command, counted as
+// dropped, and the node stops waiting until the teleop is tick-locked again (a dead
+// teleop then goes stale in tick time as usual). Wall-clock sources (gamepad, keyboard)
+// never match a tick utime, so they are never waited for.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
+#include <optional>
 #include <string>
 
 #include "common/node.h"
@@ -25,18 +36,34 @@ class PlanarNode {
 
   const HealthCounters& counters() const { return counters_; }
 
+  // Releases a tick whose wait for the teleop has expired at monotonic time `now_us`.
+  void OnWall(int64_t now_us);
+  // Monotonic time at which OnWall() must run next, or -1 if nothing waits.
+  int64_t deadline_us() const { return pending_ ? pending_deadline_us_ : -1; }
+  bool waiting() const { return pending_.has_value(); }
+
  private:
   void OnTeleop(const occ::teleop_t& msg);
   void OnWheelState(const occ::wheel_state_t& msg);
+  void Process(const occ::wheel_state_t& tick);
   void LogState(CommandState state);
 
   lcm::LCM& lcm_;
   PlanarController controller_;
   HealthCounters counters_;
-  int64_t last_tick_utime_ = -1;
+  int64_t last_tick_utime_ = -1;       // newest tick received (arrival stamp of commands)
+  int64_t processed_tick_utime_ = -1;  // newest tick planned (dt)
+  bool teleop_tick_locked_ = false;
+  int64_t teleop_stamp_ = -1;  // utime of the newest teleop command
+  std::optional<occ::wheel_state_t> pending_;
+  int64_t pending_deadline_us_ = 0;
   CommandState last_state_ = CommandState::kNone;
   Throttle reject_log_;
   Throttle stale_log_;
 };
+
+// Runs `node` on `lcm` until SIGINT/SIGTERM: LCM handling, the node's wall-clock deadline,
+// health on OCC_HEALTH at 10 Hz. Returns the exit code.
+int RunPlanarNode(lcm::LCM& lcm, PlanarNode& node);
 
 }  // namespace occ::planar

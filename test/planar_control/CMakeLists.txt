@@ -10,9 +10,11 @@ set_tests_properties(planar_control_smoke PROPERTIES LABELS unit TIMEOUT 30)
 
 # Closed loop in simulation (issue 5 "Must show"), real binaries over udpm inside a
 # private network namespace. Gated on the simulator target.
-occ_executable(occ_cascade_probe SOURCES cascade_probe.cc DEPS occ_common CLI11::CLI11)
+add_executable(occ_cascade_probe cascade_probe.cc)
+target_link_libraries(occ_cascade_probe PRIVATE occ_common CLI11::CLI11)
+occ_target_defaults(occ_cascade_probe)
 if(TARGET occ_sim)
-  foreach(scenario mission teleop_dies planar_dies)
+  foreach(scenario mission speed_output teleop_dies planar_dies)
     add_test(NAME cascade_sim_${scenario}
              COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/cascade_sim_test.sh ${scenario}
                      $<TARGET_FILE_DIR:occ_sim> $<TARGET_FILE:occ_cascade_probe>)

@@ -11,6 +11,7 @@
 #include "occ/sim_truth_t.hpp"
 #include "occ/teleop_t.hpp"
 #include "occ/wheel_speeds_t.hpp"
+#include "occ/wheel_state_t.hpp"
 
 namespace {
 
@@ -33,12 +34,13 @@ int main(int argc, char** argv) {
   lcm::LCM lcm(occ::ResolveLcmUrl(lcm_url));
   if (!lcm.good()) return 1;
   File truth(out + "/truth.csv"), teleop(out + "/teleop.csv"), plan(out + "/plan.csv"),
-      cmd(out + "/cmd.csv");
-  if (!truth.f || !teleop.f || !plan.f || !cmd.f) return 1;
+      cmd(out + "/cmd.csv"), wheel(out + "/wheel.csv");
+  if (!truth.f || !teleop.f || !plan.f || !cmd.f || !wheel.f) return 1;
   std::fprintf(truth.f, "utime,seq,plane_x_m,plane_y_m,yaw_rad,yaw_rate_rad_s,speed_m_s\n");
   std::fprintf(teleop.f, "utime,seq,v,w,deadman\n");
   std::fprintf(plan.f, "utime,seq,enable,s0,s1,s2,s3\n");
   std::fprintf(cmd.f, "utime,seq,enable,v0,v1,v2,v3\n");
+  std::fprintf(wheel.f, "utime,seq,s0,s1,s2,s3\n");
   constexpr int kQueue = 10000;  // record everything
   occ::Subscribe<occ::sim_truth_t>(
       lcm, occ::channel::kSimTruth, kQueue, [&](const occ::sim_truth_t& m) {
@@ -62,6 +64,12 @@ int main(int argc, char** argv) {
         std::fprintf(cmd.f, "%ld,%ld,%d,%.9f,%.9f,%.9f,%.9f\n", static_cast<long>(m.utime),
                      static_cast<long>(m.seq), m.enable ? 1 : 0, m.velocity_rad_s[0],
                      m.velocity_rad_s[1], m.velocity_rad_s[2], m.velocity_rad_s[3]);
+      });
+  occ::Subscribe<occ::wheel_state_t>(
+      lcm, occ::channel::kWheelState, kQueue, [&](const occ::wheel_state_t& m) {
+        std::fprintf(wheel.f, "%ld,%ld,%.9f,%.9f,%.9f,%.9f\n", static_cast<long>(m.utime),
+                     static_cast<long>(m.seq), m.speed_m_s[0], m.speed_m_s[1], m.speed_m_s[2],
+                     m.speed_m_s[3]);
       });
   occ::HealthCounters counters;
   counters.ready = true;

@@ -4,6 +4,7 @@
 # check_cascade.py. Must run inside test/netns_run.sh (udpm on a private lo only).
 # Usage: cascade_sim_test.sh SCENARIO BIN_DIR PROBE
 #   mission       straight_turn_stop.yaml: distance within 1 %, heading within 5 %, at rest
+#   speed_output  t31_no1_speed_output.yaml (thesis Table 3.1 No.1): v_x agrees with v_f, v_b
 #   teleop_dies   teleop killed mid-run: robot stops after the stale timeout
 #   planar_dies   planar control killed mid-run: drivetrain holds within 20 ms + one tick
 set -euo pipefail
@@ -31,6 +32,9 @@ case "$scenario" in
   mission)
     mission=config/missions/straight_turn_stop.yaml
     duration=25.0 ;;  # the mission lasts 15 + 7.85 + 2 s
+  speed_output)
+    mission=config/missions/t31_no1_speed_output.yaml
+    duration=21.0 ;;
   teleop_dies|planar_dies)
     mission=$out/long_straight.yaml
     printf 'segments:\n  - {linear_speed_m_s: 0.02, duration_s: 60}\n  - {duration_s: 1}\n' \

@@ -65,6 +65,36 @@ def check_mission(d):
         sys.exit(1)
 
 
+def mean(xs):
+    return sum(xs) / len(xs)
+
+
+def check_speed_output(d):
+    """Thesis Table 3.1 No.1: on an even surface the robot's absolute speed v_x agrees with
+    the output speeds v_f, v_b (the encoders' rim speeds). Steady windows of each segment
+    (2 s after the speed change to 1 s before the next), against the command and each other.
+    Bound 1 %: the simulator's slip on a flat plate is far below it (< 0.5 % on the whole
+    reference track, issue 4)."""
+    truth = load(f"{d}/truth.csv")
+    wheel = load(f"{d}/wheel.csv")
+    t0 = truth[0]["utime"]
+    ok = True
+    for v_cmd, a, b in ((0.02, 2.0, 9.0), (0.01, 12.0, 19.0)):
+        win = lambda r: a <= (r["utime"] - t0) / 1e6 <= b
+        vx = mean([r["speed_m_s"] for r in truth if win(r)])
+        vf = mean([(r["s0"] + r["s1"]) / 2 for r in wheel if win(r)])
+        vb = mean([(r["s2"] + r["s3"]) / 2 for r in wheel if win(r)])
+        print(f"command {v_cmd * 1e3:.1f} mm/s: v_x {vx * 1e3:.3f}, v_f {vf * 1e3:.3f}, "
+              f"v_b {vb * 1e3:.3f} mm/s")
+        for name, v in (("v_x vs command", vx / v_cmd), ("v_f vs v_x", vf / vx),
+                        ("v_b vs v_x", vb / vx)):
+            if abs(v - 1.0) > 0.01:
+                print(f"FAIL: {name} off by {100 * (v - 1):+.2f} %")
+                ok = False
+    if not ok:
+        sys.exit(1)
+
+
 def check_teleop_dies(d):
     teleop = load(f"{d}/teleop.csv")
     plan = load(f"{d}/plan.csv")
@@ -119,7 +149,8 @@ def check_planar_dies(d):
 
 def main():
     scenario, d = sys.argv[1], sys.argv[2]
-    {"mission": check_mission, "teleop_dies": check_teleop_dies,
+    {"mission": check_mission, "speed_output": check_speed_output,
+     "teleop_dies": check_teleop_dies,
      "planar_dies": check_planar_dies}[scenario](d)
     print("PASS", scenario)
 

@@ -96,5 +96,45 @@ TEST_F(PlanarNodeTest, OutOfOrderTickIsRejectedWithoutAPlan) {
   EXPECT_EQ(node_.counters().rejected, 1);
 }
 
+TEST_F(PlanarNodeTest, TickLockedTeleopIsWaitedForAndItsCommandUsedOnItsOwnTick) {
+  Tick(1, 2000);
+  Teleop(0.02, 0.0, true, 2000);  // stamped with the tick: a tick-clock mission
+  Tick(2, 4000);
+  EXPECT_TRUE(node_.waiting());
+  EXPECT_EQ(plans_.size(), 1u);  // tick 2 waits for its command
+  Teleop(-0.02, 0.0, true, 4000);
+  EXPECT_FALSE(node_.waiting());
+  ASSERT_EQ(plans_.size(), 2u);
+  EXPECT_EQ(plans_[1].seq, 2);
+  // Tick 1 had no command yet (0); tick 2 uses tick 2's command, one ramp step of
+  // 10 m/s^2 * 2 ms towards -0.02 m/s.
+  EXPECT_DOUBLE_EQ(plans_[1].speed_m_s[kFrontLeft], -0.02);
+}
+
+TEST_F(PlanarNodeTest, ExpiredWaitPlansWithNewestCommandAndStopsWaiting) {
+  Tick(1, 2000);
+  Teleop(0.02, 0.0, true, 2000);
+  Tick(2, 4000);
+  ASSERT_TRUE(node_.waiting());
+  node_.OnWall(node_.deadline_us() - 1);
+  EXPECT_TRUE(node_.waiting());
+  node_.OnWall(node_.deadline_us());
+  Pump();
+  EXPECT_FALSE(node_.waiting());
+  ASSERT_EQ(plans_.size(), 2u);
+  EXPECT_DOUBLE_EQ(plans_[1].speed_m_s[kFrontLeft], 0.02);
+  EXPECT_EQ(node_.counters().dropped, 1);
+  Tick(3, 6000);  // the teleop is no longer waited for
+  EXPECT_EQ(plans_.size(), 3u);
+}
+
+TEST_F(PlanarNodeTest, WallClockStampedTeleopIsNeverWaitedFor) {
+  Tick(1, 2000);
+  Teleop(0.02, 0.0, true, 1765500000000000);  // gamepad: wall clock
+  Tick(2, 4000);
+  EXPECT_FALSE(node_.waiting());
+  EXPECT_EQ(plans_.size(), 2u);
+}
+
 }  // namespace
 }  // namespace occ::planar
