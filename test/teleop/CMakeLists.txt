@@ -25,3 +25,9 @@ add_test(NAME teleop_gamepad_uinput_in_qemu
                  $<TARGET_FILE:teleop_uinput_pad_check>)
 set_tests_properties(teleop_gamepad_uinput_in_qemu PROPERTIES LABELS integration TIMEOUT 300
                      SKIP_RETURN_CODE 77)
+
+# Keyboard teleop in a pseudo-terminal: raw mode, keys, quit, terminal restored (q, SIGTERM).
+add_test(NAME teleop_keyboard_in_pty
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/keyboard_pty_test.py $<TARGET_FILE:occ_teleop>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(teleop_keyboard_in_pty PROPERTIES LABELS integration TIMEOUT 60)
