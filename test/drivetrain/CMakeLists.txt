@@ -4,12 +4,14 @@ occ_test(drivetrain_test
 
 add_test(NAME drivetrain_smoke
          COMMAND ${PROJECT_SOURCE_DIR}/test/planar_control/smoke_test.sh
-                 $<TARGET_FILE:occ_drivetrain> max_jerk_m_s3
+                 $<TARGET_FILE:occ_drivetrain> --config max_jerk_m_s3
                  "max_speed_m_s: 0.1\nmax_accel_m_s2: 0.5\nmax_jerk_m_s3: -5\nsetpoint_timeout_s: 0.02\n"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(drivetrain_smoke PROPERTIES LABELS unit TIMEOUT 30)
 # A bad calibration file is rejected naming file and key.
 add_test(NAME drivetrain_smoke_bad_calibration
-         COMMAND sh -c "printf 'motors:\\n  - {sign: 2}\\n' > $<TARGET_FILE_DIR:occ_drivetrain>/bad_cal.yaml; ! $<TARGET_FILE:occ_drivetrain> --lcm-url memq:// --calibration $<TARGET_FILE_DIR:occ_drivetrain>/bad_cal.yaml 2>&1 | grep -q 'bad_cal.yaml: motors' && exit 1; exit 0"
+         COMMAND ${PROJECT_SOURCE_DIR}/test/planar_control/smoke_test.sh
+                 $<TARGET_FILE:occ_drivetrain> --calibration "motors\\[1\\].sign"
+                 "motors:\n  - {}\n  - {sign: 2}\n  - {}\n  - {}\n"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(drivetrain_smoke_bad_calibration PROPERTIES LABELS unit TIMEOUT 30)

@@ -3,7 +3,7 @@ occ_test(planar_control_test SOURCES planar_controller_test.cc planar_node_test.
 
 add_test(NAME planar_control_smoke
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh $<TARGET_FILE:occ_planar_control>
-                 teleop_timeout_s
+                 --config teleop_timeout_s
                  "max_linear_speed_m_s: 0.1\nmax_angular_speed_rad_s: 1\nlinear_accel_m_s2: 0.1\nangular_accel_rad_s2: 1\nstop_linear_decel_m_s2: 0.2\nstop_angular_decel_rad_s2: 2\nteleop_timeout_s: -3\n"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(planar_control_smoke PROPERTIES LABELS unit TIMEOUT 30)
