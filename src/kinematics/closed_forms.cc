@@ -42,6 +42,11 @@ double ConvexPlateRatio(double gamma_rad, double a_m, double r_m, double x_m) {
   return -std::cos(gamma_rad) - sg * y / std::sqrt(Sq(a_m) - Sq(y));
 }
 
+// Eq. 3.4 (and 3.6 with the rear's remaining travel), divided by the leader's speed.
+double ConvexTwoSeventyPlateRatio(double a_m, double r_m, double x_m) {
+  return (x_m + r_m) / std::sqrt(Sq(a_m) - Sq(x_m + r_m));
+}
+
 // Eq. B.6 times v_x.
 ConvexPhases ConvexPhaseTravel(double gamma_rad, double a_m, double r_m) {
   const double x1 = r_m * (gamma_rad - kPi);

@@ -33,6 +33,8 @@ double ConvexArcRatio(double a_m, double r_m, double x_m);
 // plate 1. Returns v_b / v_f. Eq. 3.5 / B.7 (phase 3) is the same function of the
 // rear's remaining travel to point 1, returning v_f / v_b. Eqs. 3.4 / 3.6: γ = 3π/2.
 double ConvexPlateRatio(double gamma_rad, double a_m, double r_m, double x_m);
+// Eqs. 3.4 / 3.6: ConvexPlateRatio at γ = 3π/2, (x + r) / sqrt(a² - (x + r)²).
+double ConvexTwoSeventyPlateRatio(double a_m, double r_m, double x_m);
 
 // Eq. B.6 phase boundaries as leading travel x_i = v_x·t_i.
 struct ConvexPhases {

@@ -9,6 +9,7 @@
 #include "common/config.h"
 #include "common/robot_config.h"
 #include "feedforward/feedforward_config.h"
+#include "kinematics/configuration.h"
 #include "occ/feedforward_status_t.hpp"
 
 namespace occ::ff {
@@ -98,6 +99,45 @@ TEST_F(NodeTest, BadAnnouncementIsCountedAndThePlanPassesThrough) {
   Tick(1, 0.0, 0.0, 0.01);
   EXPECT_FALSE(status_.back().active);
   EXPECT_EQ(out_.back().speed_m_s[3], 0.01);
+}
+
+TEST_F(NodeTest, ScriptedConvexCrossingOverMemqCommandsTheMotorRatioEveryTick) {
+  // Encoders generated from the kinematics: front at s, motor angles from the table.
+  const auto table = kin::ConfigurationTable::Build(
+      kin::OffsetPath(kin::ProfileFromSpec("convex:270"), 0.030), 0.050, 1e-4);
+  Announce("convex", 270, 0.005);
+  const double v = 0.01;
+  int64_t seq = 0;
+  for (double s = -0.005; s < table.rows().back().s_front_m + 0.005; s += v * 0.002) {
+    const kin::Configuration c = table.At(s);
+    ++seq;
+    occ::wheel_state_t st{};
+    st.seq = seq;
+    st.utime = 1000000 + 2000 * seq;
+    for (int i = 0; i < 4; ++i) {
+      st.angle_rad[i] = IsFront(i) ? c.motor_front_rad : c.motor_rear_rad;
+      st.valid[i] = true;
+    }
+    lcm_.publish(channel::kWheelState, &st);
+    Drain();
+    occ::wheel_speeds_t plan{};
+    plan.seq = seq;
+    plan.utime = st.utime;
+    plan.enable = true;
+    for (double& x : plan.speed_m_s) x = v;
+    lcm_.publish(channel::kWheelPlan, &plan);
+    Drain();
+    ASSERT_EQ(out_.back().seq, seq);
+    ASSERT_EQ(status_.back().seq, seq);
+    if (!status_.back().active) continue;
+    const auto& o = out_.back().speed_m_s;
+    for (double x : o) ASSERT_LE(x, v * (1 + 1e-12));
+    const double q = c.q_motor;
+    const double err = q <= 1 ? std::abs(o[3] / o[0] - q) : std::abs(o[0] / o[3] - 1 / q);
+    ASSERT_LE(err, 1e-6) << "s " << s;
+  }
+  EXPECT_FALSE(status_.back().active);  // done once the rear passed the arc
+  EXPECT_EQ(node_->counters().rejected, 0);
 }
 
 TEST(FeedforwardConfig, ShippedFileLoads) {

@@ -111,6 +111,24 @@ TEST(ClosedForms, ConvexPhasesMatchNumericCentreRatio) {
   }
 }
 
+TEST(ClosedForms, ConvexTwoSeventySpecialCaseEquations34And36) {
+  const auto t = Table("convex:270");
+  const double x1 = kR * kPi / 2;
+  const int n = Compare(
+      t, [&](const Configuration& c) { return c.s_front_m > x1 && c.s_rear_m < 0; },
+      [&](const Configuration& c) {
+        return thesis::ConvexTwoSeventyPlateRatio(kA, kR, c.s_front_m - x1);
+      },
+      QCentre, "3.4");
+  EXPECT_GT(n, 20);
+  Compare(
+      t, [&](const Configuration& c) { return c.s_front_m > x1 && c.s_rear_m < 0; },
+      [&](const Configuration& c) {
+        return thesis::ConvexTwoSeventyPlateRatio(kA, kR, -c.s_rear_m);
+      },
+      InverseQCentre, "3.6");
+}
+
 TEST(ClosedForms, ConvexSymmetryPointOfB4IsWhereBothCentresMoveAlike) {
   for (double deg : {200.0, 225.0, 270.0}) {
     const double g = deg * kPi / 180.0;
