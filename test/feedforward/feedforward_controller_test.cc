@@ -284,6 +284,31 @@ TEST(Feedforward, ThesisTimeModeFollowsEquationB2FromTheEdgeByTime) {
   FAIL() << "thesis-time never finished";
 }
 
+TEST(Feedforward, ThesisTimeModeRunsTheSixIProfilePhasesAndSwitchesTheLeadAtHalftime) {
+  const Obstacle o = Announcement("iprofile", 0, 0.010, 0.0);
+  ScriptedRobot robot("iprofile:10", 1);
+  FeedforwardController ff(Config(Mode::kThesisTime));
+  ASSERT_EQ(ff.Announce(o), "");
+  const auto p = kin::thesis::IProfilePhaseTravel(kA, kR, 0.010);
+  int last_phase = 0, k = 0;
+  double t_end = -1;
+  for (double s = 0.0; s < 0.3; s += kV * kDt, ++k) {
+    const WheelState st = robot.At(s);
+    const Output out = ff.Step(Plan(kV), &st, kDt);
+    if (!out.status.active) {
+      t_end = k * kDt;
+      break;
+    }
+    const int phase = std::stoi(out.status.phase.substr(6));
+    EXPECT_GE(phase, last_phase);
+    last_phase = phase;
+    EXPECT_EQ(out.status.leader, phase <= 3 ? 0 : 1);  // B.14: rear leads after t3
+    for (double v : out.speeds.speed_m_s) EXPECT_LE(v, 3.0 * kV + 1e-15);
+  }
+  EXPECT_EQ(last_phase, 6);
+  EXPECT_NEAR(t_end, p.x6 / kV, 1.5 * kDt);  // t6 = 2 t3
+}
+
 TEST(Feedforward, ThesisTravelModeCountsLeadingMotorRevolutions) {
   // Discretised by revolutions: x = motor rotation * r, which over an edge includes
   // r * Δθ, so it runs ahead of the true travel.
