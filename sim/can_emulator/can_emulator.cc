@@ -49,13 +49,11 @@ void CanEmulator::InjectFault(int drive, uint16_t emcy_code) {
 }
 
 void CanEmulator::Flush() {
-  for (const canopen::CanFrame& f : out_) {
-    if (bus_.Send(f) == canopen::SendResult::kOk) {
-      ++stats_.sent;
-    } else {
-      ++stats_.tx_dropped;
-    }
-  }
+  if (out_.empty()) return;
+  canopen::SendResult failure = canopen::SendResult::kOk;
+  const size_t sent = bus_.SendMany(out_, &failure);
+  stats_.sent += static_cast<int64_t>(sent);
+  stats_.tx_dropped += static_cast<int64_t>(out_.size() - sent);
   out_.clear();
 }
 

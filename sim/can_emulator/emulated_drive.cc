@@ -205,6 +205,9 @@ void EmulatedDrive::OnSync(std::vector<CanFrame>* out) {
   // Cyclic synchronous velocity: the target received before SYNC takes effect now.
   target_rad_s_ =
       p_.units.VelocityFromCounts(static_cast<int32_t>(od_.Get(cia402::kTargetVelocity, 0)));
+  const bool csv = od_.Get(cia402::kModesOfOperation, 0) ==
+                   static_cast<uint32_t>(cia402::kModeCyclicSyncVelocity);
+  if (sm_.FollowsTarget()) command_rad_s_ = csv ? target_rad_s_ : 0.0;
   od_.Set(cia402::kStatusword, 0, Statusword());
   for (uint16_t i = 0; i < 2; ++i) {
     const uint32_t cob_id = od_.Get(canopen::kTpdoComm + i, 1);

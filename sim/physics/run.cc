@@ -17,23 +17,20 @@ std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double spe
   return t;
 }
 
-constexpr double kCentreSpeedCap = 1e9;
-
 std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s) {
   const RobotConfig& robot = sim.robot();
   const double r = robot.geometry.wheel_radius_m;
-  const double sigma = sim.body().SigmaForFront(sim.truth().s_front_m);
-  const BodyJacobians j = sim.body().JacobiansAt(sigma);
+  const Truth truth = sim.truth();
+  const double sigma_now = sim.body().SigmaForFront(truth.s_front_m);
+  const BodyJacobians now = sim.body().JacobiansAt(sigma_now);
+  const double sigma_rate_now = truth.speed_m_s / now.ds_front;
+  const BodyJacobians j = sim.body().JacobiansAt(sigma_now + 0.5 * sim.tick_s() * sigma_rate_now);
   const double front = j.ds_front / r + j.dpitch;
   const double rear = j.ds_rear / r + j.dpitch;
-  const double lead = std::max(std::abs(front), std::abs(rear));
-  // The faster motor turns at speed/r, but the mean centre speed dsigma/dt is capped at
-  // twice the drive speed (DESIGN.md §6: at a convex apex the body would otherwise race).
-  const double sigma_rate = std::min(speed_m_s / r / lead, kCentreSpeedCap * speed_m_s);
-  const double scale = sigma_rate * robot.gear_ratio;
+  const double sigma_rate = speed_m_s / r / std::max(std::abs(front), std::abs(rear));
   std::array<double, kNumWheels> t{};
   for (int i = 0; i < kNumWheels; ++i) {
-    t[i] = robot.motor_sign[i] * scale * (IsFront(i) ? front : rear);
+    t[i] = robot.motor_sign[i] * robot.gear_ratio * sigma_rate * (IsFront(i) ? front : rear);
   }
   return t;
 }

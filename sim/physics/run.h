@@ -18,9 +18,10 @@ double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double curren
 // Every motor at the rim speed `speed_m_s` (motor side, motor sign).
 std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double speed_m_s);
 
-// Motor targets that follow the geometry exactly at the simulator's true position: the
-// encoder rates dpsi_i/dsigma = (ds_i/dsigma)/r + dtheta/dsigma, scaled so that the faster
-// pair turns at speed_m_s / r (DESIGN.md §2: the faster pair leads).
+// Motor targets that follow the geometry exactly at the simulator's true position
+// (ground truth, predicted to the middle of the coming tick): each motor's encoder rate
+// dpsi_i/dsigma = (ds_i/dsigma)/r + dtheta/dsigma, scaled so that the faster pair turns at
+// speed_m_s / r (DESIGN.md §2: the faster pair leads). The ratio is q_m.
 std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s);
 
 enum class Drive { kEqual, kExactRatio };
