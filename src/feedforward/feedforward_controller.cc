@@ -170,7 +170,9 @@ FeedforwardController::Track FeedforwardController::Locate(Crossing& x,
     tr.c = x.table.At(x.s_front_m);
   };
   estimate();
-  const bool front_leads = tr.c.q_motor <= 1.0;  // the faster motor leads
+  // The faster motor leads. q_m < 0 (one motor turning backwards, e.g. over plates much
+  // thinner than r) compares by magnitude too.
+  const bool front_leads = std::abs(tr.c.q_motor) <= 1.0;
   if (front_leads != x.front_leads) {
     x.front_leads = front_leads;
     estimate();
@@ -197,7 +199,7 @@ std::array<double, 2> FeedforwardController::Blend(Crossing& x, std::array<doubl
     x.blend[k] =
         x.blend[k] > 0 ? std::max(0.0, x.blend[k] - decay) : std::min(0.0, x.blend[k] + decay);
     x.last_norm[k] = norm[k];
-    cmd[k] = std::clamp(norm[k] + x.blend[k], 0.0, 1.0);
+    cmd[k] = std::clamp(norm[k] + x.blend[k], -1.0, 1.0);
   }
   return cmd;
 }
@@ -219,7 +221,7 @@ Output FeedforwardController::Exact(Crossing& x, const Track& tr, const WheelSpe
     const double bound = config_.cam_max_fraction * std::abs(v);
     const double corr = std::clamp(-config_.cam_gain_per_s * tr.cam_error_m, -bound, bound);
     double& follower = x.front_leads ? kin_rear : kin_front;
-    follower = std::clamp(follower + corr, std::min(0.0, v), std::max(0.0, v));
+    follower = std::clamp(follower + corr, -std::abs(v), std::abs(v));  // never above the plan
     out.speeds.speed_m_s[p.front[j]] = sigma * kin_front;
     out.speeds.speed_m_s[p.rear[j]] = sigma * kin_rear;
   }

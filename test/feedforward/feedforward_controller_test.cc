@@ -104,7 +104,6 @@ RunResult ScriptedRun(const std::string& kind, double gamma, double size, int di
       const double v = out.speeds.speed_m_s[i];
       EXPECT_TRUE(std::isfinite(v));
       EXPECT_LE(std::abs(v), kV * (1 + 1e-12)) << "above the plan at s " << s;
-      EXPECT_GE(direction * v, -1e-15) << "against the plan at s " << s;
     }
     if (!out.status.active) {
       EXPECT_EQ(out.speeds.speed_m_s, plan.speed_m_s);
@@ -123,13 +122,17 @@ RunResult ScriptedRun(const std::string& kind, double gamma, double size, int di
     for (double ds : {0.0, -1e-9, 1e-9}) {
       const double qi = robot.table.At(s + ds).q_motor;
       // Follower / leader, so that q_m -> 0 and q_m -> infinity are both well conditioned.
-      const double e = qi <= 1.0 ? std::abs(rear / front - qi) : std::abs(front / rear - 1.0 / qi);
+      const double e =
+          std::abs(qi) <= 1.0 ? std::abs(rear / front - qi) : std::abs(front / rear - 1.0 / qi);
       if (e < err) {
         err = e;
         q = qi;
       }
     }
     res.max_ratio_error = std::max(res.max_ratio_error, err);
+    if (q >= 0.0) {  // both motors turn the planned way unless the geometry reverses one
+      for (double v : out.speeds.speed_m_s) EXPECT_GE(direction * v, -1e-15) << "at s " << s;
+    }
     EXPECT_LE(err, 1e-6) << kind << " at s " << s << " q_m " << q;
     EXPECT_NEAR(out.status.cam_error_m, 0.0, 1e-9);
     EXPECT_NEAR(direction > 0 ? out.status.q_motor_profile : 1 / out.status.q_motor_profile, q,
@@ -154,6 +157,13 @@ TEST(Feedforward, ScriptedIProfileFollowsMotorRatio) {
   EXPECT_TRUE(r.finished);
 }
 
+TEST(Feedforward, ThinPlateWhereOneMotorMustTurnBackwardsStaysBounded) {
+  // Over a 0.5 mm plate end q_m < 0 for a while (the follower turns backwards) and
+  // |q_m| reaches hundreds: the faster pair leads by magnitude.
+  const RunResult r = ScriptedRun("iprofile", 0, 0.0005, 1);
+  EXPECT_TRUE(r.finished);
+}
+
 TEST(Feedforward, DrivingBackwardsTheRearPairLeadsIntoTheEdge) {
   for (const char* kind : {"concave", "convex"}) {
     const RunResult r = ScriptedRun(kind, std::string(kind) == "concave" ? 90 : 270, 0, -1);
@@ -173,7 +183,7 @@ TEST(Feedforward, LeaderIsThePairWhoseMotorsTurnFaster) {
     const Output out = ff.Step(Plan(kV), &st, kDt);
     if (!out.status.active) break;
     const double q = robot.table.At(s).q_motor;
-    EXPECT_EQ(out.status.leader, q <= 1.0 ? 0 : 1) << s;
+    EXPECT_EQ(out.status.leader, std::abs(q) <= 1.0 ? 0 : 1) << s;
     (out.status.leader == 0 ? front_ticks : rear_ticks)++;
     // The leader keeps the planned speed.
     EXPECT_EQ(out.speeds.speed_m_s[out.status.leader == 0 ? kFL : kRL], kV);
