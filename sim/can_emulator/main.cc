@@ -34,7 +34,7 @@ struct Flags {
   std::string track;
   std::string control;
   double rate_hz = 1000.0;
-  double timer_hz = 200.0;
+  double timer_hz = 100.0;
 };
 
 // Per-drive edges worth a line: 402 state, target zero/non-zero, motor stopped/moving.

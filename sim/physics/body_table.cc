@@ -85,6 +85,7 @@ BodyPose Lerp(const BodyPose& a, const BodyPose& b, double w) {
   p.ddcom = lv(a.ddcom, b.ddcom);
   p.mass_kg = l(a.mass_kg, b.mass_kg);
   p.dmass_kg_m = l(a.dmass_kg_m, b.dmass_kg_m);
+  p.inv_mass_1_kg = l(a.inv_mass_1_kg, b.inv_mass_1_kg);
   p.p_front = lv(a.p_front, b.p_front);
   p.p_rear = lv(a.p_rear, b.p_rear);
   p.n_front = lv(a.n_front, b.n_front).normalized();
@@ -167,6 +168,7 @@ BodyTable::BodyTable(const kin::OffsetPath& path, const BodyParamsForTable& para
     rows_[j].ddpitch = (rows_[hi].dpitch - rows_[lo].dpitch) / h;
     rows_[j].ddcom = (rows_[hi].dcom - rows_[lo].dcom) / h;
     rows_[j].dmass_kg_m = (rows_[hi].mass_kg - rows_[lo].mass_kg) / h;
+    rows_[j].inv_mass_1_kg = 1.0 / rows_[j].mass_kg;
   }
 }
 
@@ -200,6 +202,7 @@ BodyJacobians BodyTable::JacobiansAt(double sigma_m) const {
   out.dcom = a.dcom + w * (b.dcom - a.dcom);
   out.mass_kg = a.mass_kg + w * (b.mass_kg - a.mass_kg);
   out.dmass_kg_m = a.dmass_kg_m + w * (b.dmass_kg_m - a.dmass_kg_m);
+  out.inv_mass_1_kg = a.inv_mass_1_kg + w * (b.inv_mass_1_kg - a.inv_mass_1_kg);
   return out;
 }
 

@@ -30,6 +30,7 @@ struct BodyPose {
   Eigen::Vector2d ddcom;            // d2com / dsigma2 [1/m]
   double mass_kg = 0.0;             // generalised mass M(sigma) [kg]
   double dmass_kg_m = 0.0;          // dM / dsigma [kg/m]
+  double inv_mass_1_kg = 0.0;       // 1 / M [1/kg]
   Eigen::Vector2d p_front, p_rear;  // wheel centres
   Eigen::Vector2d n_front, n_rear;  // surface normals at the contacts (away from the steel)
   Eigen::Vector2d t_front, t_rear;  // unit travel directions
@@ -40,6 +41,7 @@ struct BodyJacobians {
   double ds_front = 1.0, ds_rear = 1.0, dpitch = 0.0;
   Eigen::Vector2d dcom;
   double mass_kg = 0.0, dmass_kg_m = 0.0;
+  double inv_mass_1_kg = 0.0;  // 1 / M
 };
 
 struct BodyParamsForTable {

@@ -59,7 +59,9 @@ struct Constants {
   double r, inv_r, inv_gear, k, c, c_over_r, r_over_c;
   double creep, creep_speed2, rolling, mu, power_smoothing, coulomb_smoothing;
   double lateral_smoothing, inv_yaw_inertia;
-  bool shared_sqrt;  // rolling smoothing == creep minimum speed: one sqrt serves both
+  bool shared_sqrt;
+  double counts_per_rad,
+      rad_per_count;  // rolling smoothing == creep minimum speed: one sqrt serves both
   std::array<MotorConstants, kNumWheels> motor;
 };
 
@@ -229,6 +231,8 @@ void Simulator::Impl::PrecomputeConstants() {
   q.lateral_smoothing = robot.contact.lateral_smoothing_m_s;
   q.inv_yaw_inertia = 1.0 / robot.body.yaw_inertia_kg_m2;
   q.shared_sqrt = robot.contact.rolling_smoothing_m_s == robot.contact.creep_min_speed_m_s;
+  q.rad_per_count = 2.0 * kPi / robot.encoder_counts_per_rev;
+  q.counts_per_rad = 1.0 / q.rad_per_count;
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorInstance& m = motors[i];
     MotorConstants& c = q.motor[i];
@@ -247,9 +251,8 @@ void Simulator::Impl::PrecomputeConstants() {
 // Encoder angle, forward sign: counts are taken in the motor's own sign convention.
 double Simulator::Impl::EncoderAngle(int i) const {
   const double sign = robot.motor_sign[i];
-  const double per_count = 2.0 * kPi / robot.encoder_counts_per_rev;
-  const double counts = std::floor(sign * x[kAlpha + i] / per_count);
-  return sign * counts * per_count;
+  const double counts = std::floor(sign * x[kAlpha + i] * constants.counts_per_rad);
+  return sign * counts * constants.rad_per_count;
 }
 
 // The drives' own loop: speed from encoder differences (first-order filtered), PI to a
@@ -257,11 +260,11 @@ double Simulator::Impl::EncoderAngle(int i) const {
 // drive's fast current limiter), with conditional integration as anti-windup.
 void Simulator::Impl::ControlUpdate() {
   const DriveControllerParams& c = robot.controller;
-  const double dt = double(control_ns) * 1e-9;
+  const double dt = double(control_ns) * 1e-9, inv_dt = 1.0 / dt;
   const double filter = speed_filter_gain;
   for (int i = 0; i < kNumWheels; ++i) {
     const double angle = EncoderAngle(i);
-    const double raw = (angle - last_measured_rad[i]) / dt;
+    const double raw = (angle - last_measured_rad[i]) * inv_dt;
     last_measured_rad[i] = angle;
     speed_estimate_rad_s[i] += filter * (raw - speed_estimate_rad_s[i]);
     const double target = enabled ? target_rad_s[i] : 0.0;
@@ -359,7 +362,7 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
       out->ground_speed_m_s[i] = v;
     }
   }
-  const double sigma_ddot = (q_sigma - 0.5 * jac.dmass_kg_m * sd * sd) / jac.mass_kg;
+  const double sigma_ddot = (q_sigma - 0.5 * jac.dmass_kg_m * sd * sd) * jac.inv_mass_1_kg;
   (*d)[kSigma] = sd;
   (*d)[kSigmaDot] = sigma_ddot;
   (*d)[kYaw] = yaw_rate;
@@ -480,10 +483,11 @@ double Simulator::Impl::StoredEnergy() const {
 void Simulator::Impl::Sample() {
   readings.utime_us = time_ns / 1000;
   readings.seq = seq;
-  const double per_count = 2.0 * kPi / robot.encoder_counts_per_rev;
+  const double per_count = constants.rad_per_count;
   for (int i = 0; i < kNumWheels; ++i) {
     const double sign = robot.motor_sign[i];
-    readings.position_rad[i] = std::floor(sign * x[kAlpha + i] / per_count) * per_count;
+    readings.position_rad[i] =
+        std::floor(sign * x[kAlpha + i] * constants.counts_per_rad) * per_count;
     readings.velocity_rad_s[i] = sign * speed_estimate_rad_s[i];
     const double noise = options.sensor_noise ? robot.current_noise_a * NextGaussian() : 0;
     readings.current_a[i] = sign * current_a[i] + noise;

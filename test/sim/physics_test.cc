@@ -254,6 +254,39 @@ TEST(Validation, EnergyBalanceClosesOnAShortWallClimb) {
       << "in " << e.in_j << " loss " << e.loss_j() << " stored " << e.stored_j;
 }
 
+// Normal force = magnet + gravity component: m g / 4 per wheel on the floor, minus that
+// overhead, nothing on a wall except the moment of the weight about the contacts
+// (weight x r / a moved from the front pair to the rear pair when driving up).
+TEST(Validation, NormalForcesCarryMagnetsAndGravityOfTheRotatedGround) {
+  const RobotConfig robot = ShippedRobot();
+  const double quarter = robot.mass_kg * kG / 4;
+  const double shift = robot.mass_kg * kG * robot.geometry.wheel_radius_m /
+                       robot.geometry.wheel_distance_m / 2;  // per wheel
+  struct Case {
+    double slope_deg, front_n, rear_n;
+  };
+  for (const Case& c :
+       {Case{0.0, 400 + quarter, 400 + quarter}, Case{180.0, 400 - quarter, 400 - quarter},
+        Case{90.0, 400 - shift, 400 + shift}}) {
+    Simulator sim(robot, FlatTrack(c.slope_deg), SimOptions{});
+    for (int k = 0; k < 500; ++k) sim.Step(EqualTargets(robot, 0.0));
+    const Truth t = sim.truth();
+    // Traction moments (hold torque r * F at height 0) add at most a few N.
+    EXPECT_NEAR(t.normal_force_n[kFrontLeft], c.front_n, 2.0) << c.slope_deg;
+    EXPECT_NEAR(t.normal_force_n[kRearRight], c.rear_n, 2.0) << c.slope_deg;
+    EXPECT_FALSE(t.detached);
+  }
+}
+
+TEST(Validation, ARobotHeavierThanItsMagnetsFallsOffOverheadAndSaysSo) {
+  RobotConfig robot = ShippedRobot();
+  robot.mass_kg = 4 * robot.magnet_force_n / kG * 1.2;  // weight 1.2 x the magnets
+  Simulator sim(robot, FlatTrack(180.0), SimOptions{});
+  sim.Step(EqualTargets(robot, 0.0));
+  EXPECT_TRUE(sim.truth().detached);
+  EXPECT_GE(sim.truth().normal_force_n[0], 0.0);
+}
+
 TEST(Validation, TurningOnTheSpotYawsAtAboutTheCommandedRate) {
   const RobotConfig robot = ShippedRobot();
   Simulator sim(robot, FlatTrack(0.0), SimOptions{});
