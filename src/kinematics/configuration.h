@@ -30,7 +30,9 @@ struct Configuration {
 class ConfigurationTable {
  public:
   // From s_front = s_begin to s_end (defaults: from 0 until the rear wheel has
-  // passed the last corner feature).
+  // passed the last corner feature), rows at s_begin + i*step, the last one >= s_end.
+  // The root is always followed from the first plate (s <= 0), also when s_begin > 0.
+  // Cost: ~0.4 µs per row (reference triangle, 0.1 mm, front -0.1 m .. past: 2.6 ms).
   static ConfigurationTable Build(const OffsetPath& path, double wheel_distance_m, double step_m);
   static ConfigurationTable Build(const OffsetPath& path, double wheel_distance_m, double step_m,
                                   double s_begin_m, double s_end_m);
@@ -38,7 +40,8 @@ class ConfigurationTable {
   // Linear interpolation inside the table; outside it, the straight-plate values.
   // O(1): the row index follows from the fixed step.
   Configuration At(double s_front_m) const;
-  // Inverse: the front position whose rear position is s_rear (monotonic table).
+  // Inverse: the front position whose rear position is s_rear (binary search; where
+  // the rear moves backwards somewhere, the first front position that reaches it).
   double FrontForRear(double s_rear_m) const;
   const std::vector<Configuration>& rows() const { return rows_; }
   double step_m() const { return step_m_; }
