@@ -24,7 +24,7 @@ void PlanarNode::OnTeleop(const occ::teleop_t& msg) {
   ++counters_.received;
   const bool accepted = controller_.SetCommand(FromLcm(msg), last_tick_utime_);
   teleop_stamp_ = msg.utime;
-  teleop_tick_locked_ = last_tick_utime_ >= 0 && msg.utime == last_tick_utime_;
+  teleop_tick_locked_ = IsRecentTick(msg.utime);
   if (pending_ && msg.utime >= pending_->utime) {
     const occ::wheel_state_t tick = *pending_;
     pending_.reset();
@@ -51,6 +51,8 @@ void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
     return;
   }
   last_tick_utime_ = msg.utime;
+  recent_ticks_[recent_next_] = msg.utime;
+  recent_next_ = (recent_next_ + 1) % recent_ticks_.size();
   if (pending_) {  // a newer tick while waiting (not lockstep): plan the old one now
     const occ::wheel_state_t tick = *pending_;
     pending_.reset();
@@ -66,6 +68,14 @@ void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
   pending_ = msg;
   pending_deadline_us_ =
       MonotonicUs() + static_cast<int64_t>(1e6 * controller_.config().teleop_sync_wait_s);
+}
+
+bool PlanarNode::IsRecentTick(int64_t utime) const {
+  if (last_tick_utime_ < 0) return false;
+  for (int64_t t : recent_ticks_) {
+    if (t == utime) return true;
+  }
+  return false;
 }
 
 void PlanarNode::OnWall(int64_t now_us) {

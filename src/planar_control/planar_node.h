@@ -7,7 +7,7 @@
 //
 // Lockstep with a tick-clock teleop: a mission on --clock ticks answers every wheel-state
 // tick with a command stamped with that tick's utime. Once the newest command carries the
-// utime of the newest tick (the teleop is "tick-locked"), each tick waits until the
+// utime of one of the last ticks (the teleop is "tick-locked"), each tick waits until the
 // teleop's command for it has arrived, at most teleop_sync_wait_s of wall time, so the
 // command a tick uses does not depend on process scheduling: a lockstep run is
 // deterministic. A tick that times out is planned with the newest command, counted as
@@ -16,6 +16,7 @@
 // never match a tick utime, so they are never waited for.
 #pragma once
 
+#include <array>
 #include <lcm/lcm-cpp.hpp>
 #include <optional>
 #include <string>
@@ -53,6 +54,11 @@ class PlanarNode {
   HealthCounters counters_;
   int64_t last_tick_utime_ = -1;       // newest tick received (arrival stamp of commands)
   int64_t processed_tick_utime_ = -1;  // newest tick planned (dt)
+  bool IsRecentTick(int64_t utime) const;
+
+  // The last ticks' utimes: a command stamped with one of them comes from a tick clock.
+  std::array<int64_t, 16> recent_ticks_{};
+  size_t recent_next_ = 0;
   bool teleop_tick_locked_ = false;
   int64_t teleop_stamp_ = -1;  // utime of the newest teleop command
   std::optional<occ::wheel_state_t> pending_;

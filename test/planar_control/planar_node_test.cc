@@ -111,6 +111,17 @@ TEST_F(PlanarNodeTest, TickLockedTeleopIsWaitedForAndItsCommandUsedOnItsOwnTick)
   EXPECT_DOUBLE_EQ(plans_[1].speed_m_s[kFrontLeft], -0.02);
 }
 
+TEST_F(PlanarNodeTest, TeleopOneTickBehindLocksAndIsWaitedFor) {
+  Tick(1, 2000);
+  Tick(2, 4000);
+  Teleop(0.02, 0.0, true, 2000);  // answers tick 1 after tick 2 was planned
+  Tick(3, 6000);
+  EXPECT_TRUE(node_.waiting());
+  Teleop(0.02, 0.0, true, 6000);
+  EXPECT_FALSE(node_.waiting());
+  EXPECT_EQ(plans_.size(), 3u);
+}
+
 TEST_F(PlanarNodeTest, ExpiredWaitPlansWithNewestCommandAndStopsWaiting) {
   Tick(1, 2000);
   Teleop(0.02, 0.0, true, 2000);
