@@ -34,34 +34,25 @@ class RearTracker {
     path_.Evaluate(s_front, &hint_f_, &p_f_, &t_f_);
     const double g0 = G(s_rear);
     if (g0 == 0.0) return s_rear;
-    double lo = s_rear, g_lo = g0, hi = s_rear;  // G(lo) > 0 > G(hi) once bracketed
     // G decreases along s near the followed root (the rear tangent points toward
     // the front); scan away from it in the direction of the sign change.
     const double dir = g0 > 0 ? 1.0 : -1.0;
-    double s = s_rear, g_prev = g0;
+    double s_prev = s_rear, g_prev = g0;
     const int max_k = static_cast<int>(std::ceil(4.0 * a_ / scan_)) + 2;
     for (int k = 1;; ++k) {
       if (k > max_k) Fold(s_front, s_rear);
-      s = s_rear + dir * k * scan_;
+      double s = s_rear + dir * k * scan_;
       if (dir > 0 && s > s_front) s = s_front;
       const double g = G(s);
-      if ((dir > 0 && g <= 0.0) || (dir < 0 && g >= 0.0)) {
-        if (dir > 0) {
-          lo = s - scan_ > s_rear ? s - scan_ : s_rear;
-          g_lo = g_prev;
-          hi = s;
-        } else {
-          lo = s;
-          g_lo = g;
-          hi = s + scan_;
-        }
-        if (g == 0.0) return s;
-        break;
+      if (g == 0.0) return s;
+      if ((dir > 0 && g < 0.0) || (dir < 0 && g > 0.0)) {
+        // Bracket [lo, hi] with G(lo) > 0 > G(hi).
+        return dir > 0 ? Refine(s_prev, g_prev, s, g) : Refine(s, g, s_prev, g_prev);
       }
       if (dir * (g - g_prev) > kRiseTol_m) Fold(s_front, s_rear);
+      s_prev = s;
       g_prev = g;
     }
-    return Refine(lo, g_lo, hi);
   }
 
   // Position and tangent of the last evaluation at the root (valid after Next).
@@ -76,10 +67,9 @@ class RearTracker {
     return (p_f_ - p).norm() - a_;
   }
 
-  // Safeguarded Newton on [lo, hi] with G(lo) > 0 > G(hi).
-  double Refine(double lo, double g_lo, double hi) {
-    double s = lo + (hi - lo) * 0.5;
-    (void)g_lo;
+  // Safeguarded Newton on [lo, hi] with G(lo) > 0 > G(hi), from the secant point.
+  double Refine(double lo, double g_lo, double hi, double g_hi) {
+    double s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
     for (int i = 0; i < 100; ++i) {
       Vec p, t;
       path_.Evaluate(s, &hint_b_, &p, &t);

@@ -32,7 +32,7 @@ class ConfigurationTable {
   // From s_front = s_begin to s_end (defaults: from 0 until the rear wheel has
   // passed the last corner feature), rows at s_begin + i*step, the last one >= s_end.
   // The root is always followed from the first plate (s <= 0), also when s_begin > 0.
-  // Cost: ~0.4 µs per row (reference triangle, 0.1 mm, front -0.1 m .. past: 2.6 ms).
+  // Cost: ~0.3 µs per row (reference triangle, 0.1 mm, front -0.1 m .. past: 2.1 ms).
   static ConfigurationTable Build(const OffsetPath& path, double wheel_distance_m, double step_m);
   static ConfigurationTable Build(const OffsetPath& path, double wheel_distance_m, double step_m,
                                   double s_begin_m, double s_end_m);
