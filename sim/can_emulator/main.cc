@@ -122,8 +122,10 @@ int Run(const Flags& flags) {
   spec.it_value = spec.it_interval;
   timerfd_settime(timer, 0, &spec, nullptr);
   // O_RDWR keeps a writer open, so the FIFO never reports end-of-file.
-  const int control = flags.control.empty() ? -1 : ::open(flags.control.c_str(), O_RDWR | O_NONBLOCK);
-  if (!flags.control.empty() && control < 0) throw std::runtime_error("cannot open " + flags.control);
+  const int control =
+      flags.control.empty() ? -1 : ::open(flags.control.c_str(), O_RDWR | O_NONBLOCK);
+  if (!flags.control.empty() && control < 0)
+    throw std::runtime_error("cannot open " + flags.control);
   std::string pending;
 
   std::atomic<bool>& stop = InstallStopSignals();
@@ -184,7 +186,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--interface", flags.interface, "CAN interface (overrides the config)");
   app.add_option("--plant", flags.plant, "first-order | physics")->capture_default_str();
-  app.add_option("--robot", flags.robot, "robot config for the physics plant")->capture_default_str();
+  app.add_option("--robot", flags.robot, "robot config for the physics plant")
+      ->capture_default_str();
   app.add_option("--track", flags.track, "track file for the physics plant (default: flat plate)");
   app.add_option("--control", flags.control, "FIFO of fault-injection lines");
   app.add_option("--rate-hz", flags.rate_hz, "plant step rate")->capture_default_str();

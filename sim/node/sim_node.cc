@@ -76,7 +76,6 @@ void SimNode::PublishHealth(bool force) {
   const int64_t now = MonotonicUs();
   if (!force && now < next_health_us_) return;
   next_health_us_ = now + 100000;
-  counters_.dropped = sim_->rejected_commands();
   const occ::health_t h = ToLcm("sim", counters_, WallUs());
   lcm_->publish(channel::kHealth, &h);
 }
