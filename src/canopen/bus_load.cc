@@ -21,7 +21,7 @@ std::string DescribeBusLoad(const std::vector<CyclicFrame>& frames, double bitra
   for (const CyclicFrame& f : frames) {
     const BusLoad l = ComputeBusLoad({f}, bitrate_bit_s);
     std::snprintf(line, sizeof line,
-                  "  %-22s %d B  %7.1f /s  %3d/%3d bit  %5.2f %% (%5.2f %% worst)\n",
+                  "  %-24s %d B  %7.1f /s  %3d/%3d bit  %5.2f %% (%5.2f %% worst)\n",
                   f.what.c_str(), f.data_bytes, f.frames_per_s, FrameBitsNominal(f.data_bytes),
                   FrameBitsWorstCase(f.data_bytes), l.nominal_percent, l.worst_percent);
     out += line;

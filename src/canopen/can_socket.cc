@@ -8,8 +8,10 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -71,24 +73,18 @@ CanSocket::~CanSocket() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-SendResult CanSocket::Send(const CanFrame& f) {
+namespace {
+
+can_frame ToKernel(const CanFrame& f) {
   can_frame k{};
   k.can_id = f.id & CAN_SFF_MASK;
   if (f.rtr) k.can_id |= CAN_RTR_FLAG;
   k.can_dlc = f.dlc > 8 ? 8 : f.dlc;
   std::memcpy(k.data, f.data.data(), k.can_dlc);
-  const ssize_t n = ::write(fd_, &k, sizeof k);
-  if (n == static_cast<ssize_t>(sizeof k)) return SendResult::kOk;
-  if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
-    return SendResult::kQueueFull;
-  }
-  return SendResult::kError;
+  return k;
 }
 
-std::optional<CanFrame> CanSocket::Receive() {
-  can_frame k{};
-  const ssize_t n = ::read(fd_, &k, sizeof k);
-  if (n != static_cast<ssize_t>(sizeof k)) return std::nullopt;
+CanFrame FromKernel(const can_frame& k) {
   CanFrame f;
   f.error = (k.can_id & CAN_ERR_FLAG) != 0;
   f.rtr = (k.can_id & CAN_RTR_FLAG) != 0;
@@ -96,6 +92,74 @@ std::optional<CanFrame> CanSocket::Receive() {
   f.dlc = k.can_dlc > 8 ? 8 : k.can_dlc;
   std::memcpy(f.data.data(), k.data, f.dlc);
   return f;
+}
+
+SendResult Classify(int err) {
+  return (err == ENOBUFS || err == EAGAIN || err == EWOULDBLOCK) ? SendResult::kQueueFull
+                                                                 : SendResult::kError;
+}
+
+}  // namespace
+
+SendResult CanSocket::Send(const CanFrame& f) {
+  const can_frame k = ToKernel(f);
+  const ssize_t n = ::write(fd_, &k, sizeof k);
+  if (n == static_cast<ssize_t>(sizeof k)) return SendResult::kOk;
+  return n < 0 ? Classify(errno) : SendResult::kError;
+}
+
+size_t CanSocket::SendMany(const std::vector<CanFrame>& frames, SendResult* failure) {
+  size_t sent = 0;
+  while (sent < frames.size()) {
+    const size_t n = std::min<size_t>(frames.size() - sent, kBatch);
+    can_frame k[kBatch];
+    iovec iov[kBatch];
+    mmsghdr msgs[kBatch];
+    for (size_t i = 0; i < n; ++i) {
+      k[i] = ToKernel(frames[sent + i]);
+      iov[i] = {&k[i], sizeof k[i]};
+      msgs[i] = {};
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+    }
+    const int r = ::sendmmsg(fd_, msgs, static_cast<unsigned>(n), MSG_DONTWAIT);
+    if (r < 0) {
+      *failure = Classify(errno);
+      return sent;
+    }
+    sent += static_cast<size_t>(r);
+    // A short count means the next frame failed; its error shows on the retry.
+  }
+  return sent;
+}
+
+std::optional<CanFrame> CanSocket::Receive() {
+  if (rx_next_ < rx_.size()) return rx_[rx_next_++];
+  rx_.clear();
+  rx_next_ = 0;
+  if (rx_drained_) {
+    // Empty a moment ago: report "nothing" once instead of paying a system call; the
+    // caller polls the descriptor again and comes back when frames are waiting.
+    rx_drained_ = false;
+    return std::nullopt;
+  }
+  can_frame k[kBatch];
+  iovec iov[kBatch];
+  mmsghdr msgs[kBatch];
+  for (int i = 0; i < kBatch; ++i) {
+    iov[i] = {&k[i], sizeof k[i]};
+    msgs[i] = {};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+  }
+  const int r = ::recvmmsg(fd_, msgs, kBatch, MSG_DONTWAIT, nullptr);
+  if (r <= 0) return std::nullopt;
+  for (int i = 0; i < r; ++i) {
+    if (msgs[i].msg_len == sizeof(can_frame)) rx_.push_back(FromKernel(k[i]));
+  }
+  rx_drained_ = r < kBatch;
+  if (rx_.empty()) return std::nullopt;
+  return rx_[rx_next_++];
 }
 
 BusStatus CanSocket::ReadStatus() {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "canopen/transport.h"
 
@@ -33,6 +34,8 @@ class CanSocket : public FrameTransport {
   CanSocket& operator=(const CanSocket&) = delete;
 
   SendResult Send(const CanFrame& f) override;
+  size_t SendMany(const std::vector<CanFrame>& frames, SendResult* failure) override;
+  // Reads up to kBatch frames per system call (recvmmsg) and hands them out one by one.
   std::optional<CanFrame> Receive() override;
   int fd() const override { return fd_; }
   BusStatus ReadStatus() override;
@@ -40,8 +43,12 @@ class CanSocket : public FrameTransport {
   const std::string& interface() const { return options_.interface; }
 
  private:
+  static constexpr int kBatch = 32;
   CanSocketOptions options_;
   int fd_ = -1;
+  std::vector<CanFrame> rx_;  // frames read but not handed out yet
+  size_t rx_next_ = 0;
+  bool rx_drained_ = false;  // the last batch was short: the queue was empty
 };
 
 // Sets bitrate and restart-ms (interface stopped, configured, started again) with

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "canopen/frame.h"
 
@@ -30,6 +31,18 @@ class FrameTransport {
  public:
   virtual ~FrameTransport() = default;
   virtual SendResult Send(const CanFrame& f) = 0;
+  // Sends `frames` in order and stops at the first failure, whose result goes to
+  // `*failure`. Returns how many were sent. CanSocket does it in one system call.
+  virtual size_t SendMany(const std::vector<CanFrame>& frames, SendResult* failure) {
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const SendResult r = Send(frames[i]);
+      if (r != SendResult::kOk) {
+        *failure = r;
+        return i;
+      }
+    }
+    return frames.size();
+  }
   // The next received frame, or nullopt if none is waiting (never blocks).
   virtual std::optional<CanFrame> Receive() = 0;
   // Descriptor to poll for readability; -1 if there is none.

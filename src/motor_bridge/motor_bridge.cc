@@ -61,23 +61,22 @@ int MotorBridge::IndexOf(uint8_t node) const {
   return -1;
 }
 
-void MotorBridge::Send(const CanFrame& f) {
-  switch (bus_.Send(f)) {
-    case canopen::SendResult::kOk:
-      break;
-    case canopen::SendResult::kQueueFull:
-      ++status_.tx_dropped;
-      break;
-    case canopen::SendResult::kError:
-      ++status_.tx_errors;
-      break;
-  }
+void MotorBridge::Flush() {
+  if (tx_.empty()) return;
+  canopen::SendResult failure = canopen::SendResult::kOk;
+  const size_t sent = bus_.SendMany(tx_, &failure);
+  // The rest of a full queue is dropped, not retried: the loop never waits on the bus.
+  const int64_t lost = static_cast<int64_t>(tx_.size() - sent);
+  if (failure == canopen::SendResult::kQueueFull) status_.tx_dropped += lost;
+  if (failure == canopen::SendResult::kError) status_.tx_errors += lost;
+  tx_.clear();
 }
 
 void MotorBridge::Start(int64_t now_us) {
   for (Drive& d : drives_) SetPhase(d, DrivePhase::kBooting, now_us);
   Send(canopen::MakeNmt(NmtCommand::kResetCommunication, 0));
   next_status_us_ = now_us;
+  Flush();
 }
 
 void MotorBridge::SetPhase(Drive& d, DrivePhase p, int64_t now_us) {
@@ -250,7 +249,9 @@ void MotorBridge::ProcessFrame(const CanFrame& f, int64_t now_us) {
 void MotorBridge::Supervise(Drive& d, int64_t now_us) {
   DriveReport& r = status_.drives[IndexOf(d.node)];
   const int64_t retry_us = static_cast<int64_t>(config_.boot_retry_ms * 1000);
-  if (d.heartbeat.Lost(now_us) && d.phase != DrivePhase::kLost) {
+  // Heartbeats are watched once the drive produces them (0x1017 is set during set-up).
+  const bool watched = d.phase == DrivePhase::kStarting || d.phase == DrivePhase::kRunning;
+  if (watched && d.heartbeat.Lost(now_us)) {
     ++r.heartbeat_losses;
     SetPhase(d, DrivePhase::kLost, now_us);
   }
@@ -332,8 +333,13 @@ void MotorBridge::SuperviseBus(int64_t now_us) {
   }
 }
 
-MotorState MotorBridge::Tick(int64_t now_us) {
+void MotorBridge::ProcessReceived(int64_t now_us) {
   while (auto f = bus_.Receive()) ProcessFrame(*f, now_us);
+  Flush();
+}
+
+MotorState MotorBridge::Tick(int64_t now_us) {
+  ProcessReceived(now_us);
   for (Drive& d : drives_) Supervise(d, now_us);
   SuperviseBus(now_us);
 
@@ -372,9 +378,17 @@ MotorState MotorBridge::Tick(int64_t now_us) {
 
   if (auto hb = producer_.Poll(now_us, NmtState::kOperational)) Send(*hb);
   for (int i = 0; i < 4; ++i) {
-    if (drives_[i].phase == DrivePhase::kRunning) SendRpdo(drives_[i], i, now_us);
+    Drive& d = drives_[i];
+    if (d.phase == DrivePhase::kRunning) {
+      SendRpdo(d, i, now_us);
+    } else if (d.phase == DrivePhase::kLost) {
+      // Its heartbeat is gone, but it may still hear us: ask it to stop.
+      d.controlword = cia402::cw::kQuickStop;
+      Send(canopen::PackPdo(cob::kRpdo1 + d.node, canopen::Rpdo1Mapping(), {d.controlword, 0}));
+    }
   }
   Send(canopen::MakeSync());
+  Flush();
   return s;
 }
 
@@ -385,6 +399,7 @@ void MotorBridge::Shutdown() {
     Send(canopen::PackPdo(cob::kRpdo1 + d.node, canopen::Rpdo1Mapping(), {d.controlword, 0}));
   }
   Send(canopen::MakeSync());
+  Flush();
 }
 
 }  // namespace occ::motor_bridge

@@ -8,7 +8,7 @@
 //             RPDO per drive (controlword, target velocity) and SYNC.
 //   OnCommand(): latest target speeds; older than watchdog_ms -> target 0 (or quick stop).
 //
-// Supervision per drive: heartbeat lost -> reported, no RPDOs to it, the others hold;
+// Supervision per drive: heartbeat lost -> reported, told to quick-stop, the others hold;
 // reappearing -> restarted (boot-up: full set-up); Fault -> fault reset (rate-limited)
 // and back to Operation Enabled; EMCY -> status. Bus: error frames counted, bus-off
 // recovered with RestartBus(), full transmit queue counted, never waited on.
@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "canopen/bus_load.h"
 #include "canopen/cia402.h"
@@ -75,6 +76,9 @@ class MotorBridge {
 
   void Start(int64_t now_us);
   MotorState Tick(int64_t now_us);
+  // Handles every waiting frame now (SDO answers, heartbeats) without a tick; call when
+  // the transport is readable so that the set-up does not wait a cycle per SDO.
+  void ProcessReceived(int64_t now_us);
   // Returns false (and ignores it) for a command with non-finite speeds.
   bool OnCommand(const MotorCommand& cmd, int64_t now_us);
   // Orderly stop: quick stop to every running drive.
@@ -84,6 +88,7 @@ class MotorBridge {
   bool AllRunning() const;
   int64_t commands_rejected() const { return commands_rejected_; }
   bool CommandFresh(int64_t now_us) const;
+  int64_t last_command_us() const { return command_us_; }
 
  private:
   struct Drive {
@@ -112,7 +117,9 @@ class MotorBridge {
   void SetPhase(Drive& d, DrivePhase p, int64_t now_us);
   void SendRpdo(Drive& d, int index, int64_t now_us);
   void SuperviseBus(int64_t now_us);
-  void Send(const canopen::CanFrame& f);
+  // Frames are queued and sent in one batch at the end of each entry point.
+  void Send(const canopen::CanFrame& f) { tx_.push_back(f); }
+  void Flush();
   int IndexOf(uint8_t node) const;
 
   MotorBridgeConfig config_;
@@ -126,6 +133,7 @@ class MotorBridge {
   int64_t next_status_us_ = 0;
   bool bus_off_ = false;
   CanStatus status_;
+  std::vector<canopen::CanFrame> tx_;
 };
 
 }  // namespace occ::motor_bridge

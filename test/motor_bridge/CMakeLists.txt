@@ -1,2 +1,2 @@
 occ_test(motor_bridge_test SOURCES bridge_emulator_test.cc config_test.cc
-         DEPS occ_motor_bridge occ_can_emulator)
+         DEPS occ_motor_bridge_lib occ_can_emulator)

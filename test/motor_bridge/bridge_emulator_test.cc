@@ -250,6 +250,9 @@ TEST(MotorBridgeSupervision, DriveWhoseHeartbeatStopsIsReportedAndTheOthersHold)
     EXPECT_NEAR(rig.last.velocity_rad_s[i], kSpeeds[i], 1.0) << i;
   }
   EXPECT_FALSE(ms::Usable(rig.last.status[2]));
+  // The lost drive still hears the bridge: it was told to quick-stop.
+  EXPECT_EQ(rig.emu.drive(2).state(), cia402::State::kQuickStopActive);
+  EXPECT_NEAR(rig.emu.plant().Read(2).velocity_rad_s, 0.0, 1.0);
   rig.emu.DropHeartbeat(2, false);
   ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return ms::Usable(s.status[2]); }, 100), 0);
   EXPECT_EQ(rig.bridge.status().drives[2].heartbeat_losses, 1);

@@ -1,0 +1,18 @@
+// LCM conversion for the motor bridge (STYLE.md 3): the bridge logic never sees
+// generated types.
+#pragma once
+
+#include <string>
+
+#include "motor_bridge/motor_bridge.h"
+#include "occ/can_status_t.hpp"
+#include "occ/motor_cmd_t.hpp"
+#include "occ/motor_state_t.hpp"
+
+namespace occ::motor_bridge {
+
+occ::motor_state_t ToLcm(const MotorState& s);
+MotorCommand FromLcm(const occ::motor_cmd_t& m);
+occ::can_status_t ToLcm(const CanStatus& s, const std::string& interface, int64_t utime);
+
+}  // namespace occ::motor_bridge

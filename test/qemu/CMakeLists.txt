@@ -1,0 +1,10 @@
+# Real SocketCAN tests: Debian's kernel in QEMU with vcan (DESIGN.md §5). The kernel
+# package is downloaded at test time into the build tree's qemu-cache (never installed).
+occ_executable(occ_can_vm_probe SOURCES vm_probe.cc DEPS occ_common CLI11::CLI11)
+
+add_test(NAME motor_bridge_vcan_in_qemu
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_run.sh ${PROJECT_BINARY_DIR}/qemu-cache
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bridge_in_vm.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:occ_motor_bridge> $<TARGET_FILE:occ_can_vm_probe> first-order)
+set_tests_properties(motor_bridge_vcan_in_qemu PROPERTIES
+  LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -1,0 +1,36 @@
+#!/bin/sh
+# Runs inside the VM (chrooted into the host root, see vm_run.sh): vcan0 up, LCM on lo,
+# then occ_can_emulator + occ_motor_bridge on vcan0 and the scenario probe.
+#   bridge_in_vm.sh REPO_ROOT BIN_DIR PROBE PLANT [RATES]
+# RATES (default "500"): CAN cycle rates to try in order. The probe skips (77) when
+# the VM cannot hold a rate (TCG on a loaded host); the next, slower one is tried.
+set -u
+repo=$1 bin=$2 probe=$3 plant=$4 rates=${5:-500}
+ip link add dev vcan0 type vcan && ip link set vcan0 up || { echo "vcan0 setup failed"; exit 2; }
+ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo ||
+  { echo "lo multicast setup failed"; exit 2; }
+cd "$repo" || exit 2
+# Real-time priorities as on the robot: bridge above the drives above the cascade.
+rt() { prio=$1; shift; if chrt -f "$prio" true 2>/dev/null; then chrt -f "$prio" "$@"; else "$@"; fi; }
+rc=77
+for rate in $rates; do
+  echo "=== CAN cycle $rate Hz, plant $plant ==="
+  rm -f /tmp/emu.ctl && mkfifo /tmp/emu.ctl
+  rt 40 "$bin/occ_can_emulator" --interface vcan0 --control /tmp/emu.ctl --plant "$plant" \
+    >/tmp/emu.log 2>&1 &
+  emu=$!
+  rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" \
+    >/tmp/bridge.log 2>&1 &
+  bridge=$!
+  rt 30 "$probe" --fifo /tmp/emu.ctl --events /tmp/emu.log --bridge-pid "$bridge" \
+    --bridge-log /tmp/bridge.log --plant "$plant" --rate-hz "$rate"
+  rc=$?
+  kill "$emu" "$bridge" 2>/dev/null
+  wait 2>/dev/null
+  echo "--- bridge log (head) ---"
+  head -n 30 /tmp/bridge.log
+  echo "--- emulator: $(grep -c EVENT /tmp/emu.log) events; other lines:"
+  grep -v '^EVENT' /tmp/emu.log | head -n 10
+  [ "$rc" -eq 77 ] || break
+done
+exit $rc
