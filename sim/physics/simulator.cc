@@ -20,8 +20,7 @@ enum Index : int {
   kAlpha,                 // motor angle relative to body, forward sign [rad] (x4)
   kOmega = kAlpha + 4,    // motor speed [rad/s] (x4)
   kDelta = kOmega + 4,    // spring wind-up, gear output minus wheel [rad] (x4)
-  kPhi = kDelta + 4,      // wheel angle relative to body [rad] (x4)
-  kPath = kPhi + 4,       // ground path of each wheel centre [m] (x4)
+  kPath = kDelta + 4,     // ground path of each wheel centre [m] (x4)
   kEnergyIn = kPath + 4,  // accumulated energies [J]
   kEnergyResistive,
   kEnergyFriction,
@@ -336,7 +335,6 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
     (*d)[kAlpha + i] = omega;
     (*d)[kOmega + i] = (m.kt * current - friction - load) * m.inv_inertia;
     (*d)[kDelta + i] = windup_rate;
-    (*d)[kPhi + i] = wheel_rate;
     (*d)[kPath + i] = std::abs(v);
     q_sigma += traction * jac_i + jac.dpitch * spring;
     q_yaw += traction * side[i] * lateral_m[i];
@@ -555,7 +553,8 @@ Truth Simulator::truth() const {
   for (int i = 0; i < kNumWheels; ++i) {
     t.wheel_path_m[i] = s.x[kPath + i];
     t.path_length_m += 0.25 * s.x[kPath + i];
-    t.wheel_angle_rad[i] = s.x[kPhi + i];
+    // Wheel angle relative to the body = gear output angle minus the spring wind-up.
+    t.wheel_angle_rad[i] = s.x[kAlpha + i] / s.robot.gear_ratio - s.x[kDelta + i];
     const double v = f.ground_speed_m_s[i];
     const double rim = v + f.slip_m_s[i];
     const double scale = std::max({std::abs(rim), std::abs(v), 1e-9});
