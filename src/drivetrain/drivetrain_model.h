@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/motor_status.h"
 #include "common/robot_config.h"
 
 namespace occ::drivetrain {

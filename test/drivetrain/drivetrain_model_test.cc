@@ -95,6 +95,15 @@ TEST(DrivetrainModel, FaultedOrDisabledOrNonFiniteMotorIsInvalidWithZeros) {
   }
 }
 
+TEST(DrivetrainModel, DefaultMasksAgreeWithMotorStatusUsable) {
+  const DrivetrainModel model = Nominal();
+  for (int32_t s = 0; s < (1 << 10); ++s) {
+    MotorState m = Enabled();
+    m.status[0] = s;
+    EXPECT_EQ(MotorToWheel(m, model, StatusMasks{}).valid[0], motor_status::Usable(s)) << s;
+  }
+}
+
 TEST(DrivetrainModel, WarningBitsLeaveTheDataValid) {
   MotorState m = Enabled();
   m.status[0] = static_cast<int32_t>(kEnabled | (1u << 4) | (1u << 3));  // warning, EMCY
