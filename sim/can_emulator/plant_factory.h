@@ -11,5 +11,7 @@ namespace occ::can_emulator {
 
 std::unique_ptr<MotorPlant> MakePlant(const std::string& name, const std::string& robot_file,
                                       const std::string& track_file, double dt_s);
+// True if the simulator physics is part of this build.
+bool HavePhysicsPlant();
 
 }  // namespace occ::can_emulator

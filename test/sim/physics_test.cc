@@ -110,7 +110,8 @@ TEST(TrackFile, OutOfRangeSpeedAndUnknownKeysAreRejected) {
 }
 
 TEST(TrackFile, EveryShippedTrackLoads) {
-  for (const char* name : {"reference", "concave_90", "concave_135", "convex_270", "iprofile_10"}) {
+  for (const char* name : {"reference", "concave_90", "concave_135", "convex_270", "iprofile_10",
+                           "reference_wall_up", "reference_wall_down", "reference_overhead"}) {
     EXPECT_NO_THROW(LoadTrack(std::string("sim/tracks/") + name + ".yaml")) << name;
   }
 }

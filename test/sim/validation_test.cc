@@ -54,7 +54,8 @@ const char* const kTracks[] = {"reference", "concave_90", "concave_135", "convex
                                "iprofile_10"};
 
 TEST(Validation, TheRobotCrossesEveryShippedTrackAtTheFourNewtonMetreRating) {
-  for (const char* name : kTracks) {
+  for (const char* name : {"reference", "concave_90", "concave_135", "convex_270", "iprofile_10",
+                           "reference_wall_up", "reference_wall_down", "reference_overhead"}) {
     for (Drive d : {Drive::kEqual, Drive::kExactRatio}) {
       const TrackRun& r = Cached(name, d);
       EXPECT_TRUE(r.run.finished) << name << (r.run.stalled ? ": stalled" : ": time limit");
