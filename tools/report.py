@@ -21,8 +21,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import occlog  # noqa: E402
 
 
 def find_track(run_info):
@@ -35,21 +33,9 @@ def find_track(run_info):
 def measure(run_dir, track, build):
     out = run_dir / "measures.json"
     cmd = [str(Path(build) / "bin" / "occ_measure"), "--log", str(run_dir / "run.lcmlog"),
-           "--track", track, "--out", str(out)]
+           "--track", track, "--out", str(out), "--series", str(run_dir / "series.csv")]
     subprocess.run(cmd, check=True)
     return json.loads(out.read_text())
-
-
-def load_series(log, build):
-    """Per-tick arrays joined by seq."""
-    wheel, truth, ff, fb = {}, {}, {}, {}
-    want = {"OCC_WHEEL_STATE", "OCC_SIM_TRUTH", "OCC_FF_STATUS", "OCC_FB_STATUS"}
-    for channel, _, m in occlog.read_log(log, build, want):
-        target = {"OCC_WHEEL_STATE": wheel, "OCC_SIM_TRUTH": truth,
-                  "OCC_FF_STATUS": ff, "OCC_FB_STATUS": fb}[channel]
-        target.setdefault(m.seq, m)
-    seqs = sorted(set(wheel) & set(truth))
-    return seqs, wheel, truth, ff, fb
 
 
 def profile_ratios(track_file, build):
@@ -68,20 +54,22 @@ def plot_run(name, run_dir, measures, track, build):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import numpy as np
 
-    seqs, wheel, truth, ff, fb = load_series(run_dir / "run.lcmlog", build)
-    t = [truth[s].utime * 1e-6 for s in seqs]
-    labels = ["FL", "FR", "RR", "RL"]
+    d = np.genfromtxt(run_dir / "series.csv", delimiter=",", names=True)
+    t = d["time_s"]
+    wheels = ["fl", "fr", "rr", "rl"]
     fig, ax = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
-    for m in range(4):
-        ax[0].plot(t, [wheel[s].torque_nm[m] for s in seqs], lw=0.8, label=labels[m])
-        ax[1].plot(t, [truth[s].spring_torque_nm[m] for s in seqs], lw=0.8, label=labels[m])
+    for w in wheels:
+        ax[0].plot(t, d[f"torque_{w}_nm"], lw=0.8, label=w.upper())
+        ax[1].plot(t, d[f"spring_{w}_nm"], lw=0.8, label=w.upper())
+    top = ax[0].get_ylim()[1]
     for e in measures["edges"]:
         if e["measured"]:
             for a in ax:
                 a.axvspan(e["window_begin_time_s"], e["window_end_time_s"], color="0.85", zorder=0)
-            ax[0].text(e["window_begin_time_s"], ax[0].get_ylim()[1] * 0.9,
-                       f"{e['kind']} {e['gamma_deg']:.0f}°", fontsize=8)
+            ax[0].text(e["window_begin_time_s"], top * 0.9, f"{e['kind']} {e['gamma_deg']:.0f}°",
+                       fontsize=8)
     ax[0].set_ylabel("wheel torque from current [N m]")
     ax[1].set_ylabel("spring torque (truth) [N m]")
     ax[1].set_xlabel("time [s]")
@@ -92,14 +80,11 @@ def plot_run(name, run_dir, measures, track, build):
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(10, 4))
-    s_mm, ratio = [], []
-    for s in seqs:
-        front = 0.5 * (wheel[s].speed_m_s[0] + wheel[s].speed_m_s[1])
-        rear = 0.5 * (wheel[s].speed_m_s[2] + wheel[s].speed_m_s[3])
-        if abs(front) > 1e-4:
-            s_mm.append(truth[s].s_front_m * 1e3)
-            ratio.append(rear / front)
-    ax.plot(s_mm, ratio, lw=0.8, label="measured rear/front wheel speed")
+    front = 0.5 * (d["speed_fl_m_s"] + d["speed_fr_m_s"])
+    rear = 0.5 * (d["speed_rr_m_s"] + d["speed_rl_m_s"])
+    moving = np.abs(front) > 1e-4
+    ax.plot(d["s_front_m"][moving] * 1e3, rear[moving] / front[moving], lw=0.8,
+            label="measured rear/front wheel speed")
     q = profile_ratios(track, build)
     if q:
         ax.plot(q[0], q[1], "--", label="q_motor (profile)")
@@ -114,15 +99,12 @@ def plot_run(name, run_dir, measures, track, build):
     plt.close(fig)
 
     fig, ax = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
-    if ff:
-        ks = sorted(ff)
-        ax[0].plot([ff[k].utime * 1e-6 for k in ks], [ff[k].q_motor for k in ks], lw=0.8)
+    ax[0].plot(t, d["ff_q_motor"], lw=0.8)
     ax[0].set_ylabel("feedforward q_motor")
-    if fb:
-        ks = sorted(fb)
-        ax[1].plot([fb[k].utime * 1e-6 for k in ks], [fb[k].correction_m_s * 1e3 for k in ks], lw=0.8)
+    ax[1].plot(t, d["fb_correction_m_s"] * 1e3, lw=0.8)
     ax[1].set_ylabel("feedback correction [mm/s]")
     ax[1].set_xlabel("time [s]")
+    ax[0].set_title(f"{name}: feedforward and feedback status (blank: node not in the run)")
     fig.tight_layout()
     fig.savefig(run_dir / "status.png", dpi=110)
     plt.close(fig)

@@ -2,7 +2,8 @@
 //   in:  an LCM log (OCC_WHEEL_STATE, OCC_SIM_TRUTH, OCC_MOTOR_STATE, OCC_MOTOR_CMD),
 //        the track file it ran on, the robot file
 //   out: JSON on stdout (or --out FILE): per edge kind, gamma, edge peak, absolute
-//        peak, fight, common-mode part, spring-torque truth, speed error; slip
+//        peak, fight, common-mode part, spring-torque truth, speed error; slip;
+//        --series: one CSV row per tick for plots
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
@@ -12,15 +13,18 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"DESIGN.md §8 measures of a recorded simulator run"};
-  std::string log, track, robot_file = "config/robot.yaml", out;
+  std::string log, track, robot_file = "config/robot.yaml", out, series;
   app.add_option("--log", log, "run.lcmlog of the run")->required()->check(CLI::ExistingFile);
   app.add_option("--track", track, "track file the run used")->required()->check(CLI::ExistingFile);
   app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
   app.add_option("--out", out, "write the JSON here instead of stdout");
+  app.add_option("--series", series, "also write one CSV row per tick here (for plots)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const std::string json =
-        occ::tools::ToJson(occ::tools::MeasureRun(log, track, occ::LoadRobotConfig(robot_file)));
+    const occ::tools::RunReport report =
+        occ::tools::MeasureRun(log, track, occ::LoadRobotConfig(robot_file));
+    const std::string json = occ::tools::ToJson(report);
+    if (!series.empty()) std::ofstream(series) << occ::tools::SeriesCsv(report);
     if (out.empty()) {
       std::fputs(json.c_str(), stdout);
     } else {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "kinematics/profile.h"
+#include "occ/feedback_status_t.hpp"
+#include "occ/feedforward_status_t.hpp"
 #include "occ/motor_cmd_t.hpp"
 #include "occ/motor_state_t.hpp"
 #include "occ/sim_truth_t.hpp"
@@ -18,6 +20,7 @@ namespace {
 
 struct Tick {
   bool has_wheel = false, has_truth = false, has_cmd = false;
+  double ff_q_motor = NAN, fb_correction_m_s = NAN;
   occ::wheel_state_t wheel;
   occ::sim_truth_t truth;
   occ::motor_cmd_t cmd;
@@ -78,6 +81,14 @@ void ReadLog(const std::string& file, std::map<int64_t, Tick>* ticks,
       occ::motor_cmd_t m;
       ok = Decode(*ev, &m);
       if (ok) (*ticks)[m.seq].cmd = m, (*ticks)[m.seq].has_cmd = true;
+    } else if (ch == "OCC_FF_STATUS") {
+      occ::feedforward_status_t m;
+      ok = Decode(*ev, &m);
+      if (ok) (*ticks)[m.seq].ff_q_motor = m.q_motor;
+    } else if (ch == "OCC_FB_STATUS") {
+      occ::feedback_status_t m;
+      ok = Decode(*ev, &m);
+      if (ok) (*ticks)[m.seq].fb_correction_m_s = m.correction_m_s;
     } else if (ch == "OCC_MOTOR_STATE") {
       occ::motor_state_t m;
       ok = Decode(*ev, &m);
@@ -127,6 +138,8 @@ RunReport MeasureRun(const std::string& log, const std::string& track_file,
     spring.push_back(sp);
     cmd_speed.push_back(cs);
     meas_speed.push_back(ms);
+    report.series.push_back(
+        {s.time_s, s.s_lead_m, s.wheel_torque_nm, sp, ms, t.ff_q_motor, t.fb_correction_m_s});
   }
   if (samples.empty()) {
     throw std::runtime_error(log + ": no tick has both OCC_WHEEL_STATE and OCC_SIM_TRUTH");
@@ -219,6 +232,25 @@ std::string ToJson(const RunReport& r) {
     o << "}";
   }
   o << "\n  ]\n}\n";
+  return o.str();
+}
+
+std::string SeriesCsv(const RunReport& r) {
+  std::ostringstream o;
+  o.precision(8);
+  o << "time_s,s_front_m";
+  for (const char* what : {"torque", "spring"}) {
+    for (const char* w : {"fl", "fr", "rr", "rl"}) o << "," << what << "_" << w << "_nm";
+  }
+  for (const char* w : {"fl", "fr", "rr", "rl"}) o << ",speed_" << w << "_m_s";
+  o << ",ff_q_motor,fb_correction_m_s\n";
+  for (const SeriesRow& row : r.series) {
+    o << row.time_s << "," << row.s_front_m;
+    for (double v : row.torque_nm) o << "," << v;
+    for (double v : row.spring_nm) o << "," << v;
+    for (double v : row.speed_m_s) o << "," << v;
+    o << "," << row.ff_q_motor << "," << row.fb_correction_m_s << "\n";
+  }
   return o.str();
 }
 

@@ -3,6 +3,8 @@
 // fight, common-mode part, spring-torque ground truth, slip and speed accuracy.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,14 @@ struct EdgeReport {
   double speed_error_rear = 0.0;
 };
 
+// One row per tick for plots: what the report draws, without decoding the log again.
+struct SeriesRow {
+  double time_s = 0.0, s_front_m = 0.0;
+  std::array<double, 4> torque_nm{}, spring_nm{}, speed_m_s{};
+  double ff_q_motor = NAN;  // NaN where no feedforward status was logged
+  double fb_correction_m_s = NAN;
+};
+
 struct RunReport {
   std::string log_file, track_file;
   int64_t ticks = 0;
@@ -30,6 +40,7 @@ struct RunReport {
   double distance_m = 0.0;  // ground-truth wheel-centre path
   double slip = 0.0;        // Table D.1 method, fraction
   std::vector<EdgeReport> edges;
+  std::vector<SeriesRow> series;
 };
 
 // Reads `log` (OCC_WHEEL_STATE, OCC_SIM_TRUTH, OCC_MOTOR_STATE, OCC_MOTOR_CMD) and the
@@ -38,5 +49,7 @@ struct RunReport {
 RunReport MeasureRun(const std::string& log, const std::string& track, const RobotConfig& robot);
 
 std::string ToJson(const RunReport& report);
+// time_s,s_front_m,torque_{fl,fr,rr,rl}_nm,spring_..._nm,speed_..._m_s,ff_q_motor,fb_correction_m_s
+std::string SeriesCsv(const RunReport& report);
 
 }  // namespace occ::tools
