@@ -21,3 +21,9 @@ if(TARGET occ_sim)
     set_tests_properties(cascade_sim_${scenario} PROPERTIES LABELS integration TIMEOUT 120)
   endforeach()
 endif()
+
+# The same cascade composed in one process on memq:// with the physics library.
+if(TARGET occ_sim_node)
+  occ_test(cascade_memq_test SOURCES cascade_memq_test.cc
+           DEPS occ_planar_control_lib occ_drivetrain_lib occ_teleop_lib occ_sim_node)
+endif()

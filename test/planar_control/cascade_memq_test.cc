@@ -1,0 +1,112 @@
+// The cascade composed in one process on memq://: the simulator's physics library in
+// lockstep with the real drivetrain, planar control and mission nodes (the same classes
+// the binaries run). Fast and deterministic, so it also runs under the sanitizers; the
+// multi-process version over udpm is cascade_sim_test.sh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <lcm/lcm-cpp.hpp>
+#include <vector>
+
+#include "common/node.h"
+#include "common/robot_config.h"
+#include "drivetrain/drivetrain_node.h"
+#include "occ/motor_cmd_t.hpp"
+#include "planar_control/planar_node.h"
+#include "sim/node/sim_lcm.h"
+#include "sim/physics/simulator.h"
+#include "sim/physics/track.h"
+#include "teleop/teleop_node.h"
+
+namespace occ {
+namespace {
+
+struct RunResult {
+  sim::Truth start, end;
+  double max_speed_last_half_s_m_s = 0.0;  // over the last 0.5 s
+  double max_yaw_change_last_half_s_rad = 0.0;
+  bool commands_zero_at_end = false;
+  bool mission_done = false;
+  int64_t ticks = 0;
+};
+
+RunResult RunMission(const std::string& mission_file, double duration_s) {
+  const RobotConfig robot = LoadRobotConfig("config/robot.yaml");
+  const sim::Track track = sim::LoadTrack("test/planar_control/flat_plate.yaml");
+  sim::SimOptions options;
+  options.seed = 1;
+  sim::Simulator simulator(robot, track, options);
+
+  lcm::LCM lcm("memq://");
+  drivetrain::DrivetrainNode drive(lcm, drivetrain::LoadDrivetrainConfig("config/drivetrain.yaml"),
+                                   drivetrain::ModelFromRobot(robot), channel::kWheelPlan);
+  planar::PlanarNode plan(lcm, planar::LoadPlanarConfig("config/planar_control.yaml", robot));
+  teleop::MissionNode mission(lcm, teleop::LoadMission(mission_file));
+  mission.SubscribeTicks();
+  sim::MotorCommand cmd;
+  Subscribe<motor_cmd_t>(lcm, channel::kMotorCmd, 100,
+                         [&](const motor_cmd_t& m) { cmd = sim::FromLcm(m); });
+
+  RunResult r;
+  r.start = simulator.truth();
+  std::vector<sim::Truth> trace;
+  const int64_t ticks = std::llround(duration_s / simulator.tick_s());
+  // Until the duration, or the mission source has sent its last stop and exits (a real
+  // planar control would then wait teleop_sync_wait_s once and go on without it).
+  int64_t k = 0;
+  for (; k < ticks && !mission.done(); ++k) {
+    const motor_state_t state = sim::ToLcm(simulator.sensors());
+    const int64_t expected_seq = state.seq;
+    lcm.publish(channel::kMotorState, &state);
+    while (lcm.handleTimeout(0) > 0) {
+    }
+    // Lockstep: every tick is answered within the same drain, nothing waits.
+    EXPECT_FALSE(plan.waiting()) << "tick " << k;
+    EXPECT_EQ(cmd.seq, expected_seq) << "tick " << k;
+    simulator.Step(cmd.velocity_rad_s, cmd.enable);
+    trace.push_back(simulator.truth());
+  }
+  r.end = simulator.truth();
+  for (const sim::Truth& t : trace) {
+    if (t.time_s < r.end.time_s - 0.5) continue;
+    r.max_speed_last_half_s_m_s = std::max(r.max_speed_last_half_s_m_s, std::abs(t.speed_m_s));
+    r.max_yaw_change_last_half_s_rad =
+        std::max(r.max_yaw_change_last_half_s_rad, std::abs(t.yaw_rad - r.end.yaw_rad));
+  }
+  r.commands_zero_at_end = !cmd.enable && cmd.velocity_rad_s == std::array<double, 4>{};
+  r.ticks = k;
+  r.mission_done = mission.done();
+  EXPECT_EQ(drive.counters().stale, 0);  // the set-points never went stale
+  return r;
+}
+
+TEST(CascadeInProcess, StraightTurnStopMissionMeetsDistanceAndHeadingAndEndsAtRest) {
+  // 15 s straight + 7.85 s turn + 2 s stop + 0.5 s of stops before the source exits.
+  const RunResult r = RunMission("config/missions/straight_turn_stop.yaml", 25.5);
+  EXPECT_TRUE(r.mission_done);
+  const double dist =
+      std::hypot(r.end.plane_x_m - r.start.plane_x_m, r.end.plane_y_m - r.start.plane_y_m);
+  const double heading = r.end.yaw_rad - r.start.yaw_rad;
+  RecordProperty("distance_mm", std::to_string(1e3 * dist));
+  RecordProperty("heading_deg", std::to_string(heading * 180.0 / M_PI));
+  EXPECT_NEAR(dist, 0.300, 0.01 * 0.300);           // issue 5: within 1 %
+  EXPECT_NEAR(heading, M_PI / 2, 0.05 * M_PI / 2);  // issue 5: within 5 %
+  // At rest: under 1 mm/s (against 20 mm/s) and under 0.05 deg of turn (against 11.5 deg/s)
+  // over the last 0.5 s.
+  EXPECT_LT(r.max_speed_last_half_s_m_s, 1e-3);
+  EXPECT_LT(r.max_yaw_change_last_half_s_rad, 0.05 * M_PI / 180.0);
+  EXPECT_TRUE(r.commands_zero_at_end);
+  std::printf("distance %.3f mm, heading %.3f deg over %ld ticks\n", 1e3 * dist,
+              heading * 180.0 / M_PI, static_cast<long>(r.ticks));
+}
+
+TEST(CascadeInProcess, LockstepRunIsDeterministic) {
+  const RunResult a = RunMission("config/missions/straight_turn_stop.yaml", 17.0);
+  const RunResult b = RunMission("config/missions/straight_turn_stop.yaml", 17.0);
+  EXPECT_EQ(a.end.plane_x_m, b.end.plane_x_m);
+  EXPECT_EQ(a.end.plane_y_m, b.end.plane_y_m);
+  EXPECT_EQ(a.end.yaw_rad, b.end.yaw_rad);
+}
+
+}  // namespace
+}  // namespace occ
