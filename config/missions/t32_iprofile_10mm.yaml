@@ -1,7 +1,7 @@
 # Thesis Table 3.2 No.6-10 on the 10 mm I-profile (thesis §3.1.3, six phases;
 # sim/tracks/iprofile_10.yaml). The track starts the front wheel centre 150 mm before the
-# profile; the operator announces it 100 mm ahead (at 5 s). For runs whose obstacle source
-# is the track, drop the obstacles: the track announces.
+# profile; the operator announces it 100 mm ahead (at 5 s). Run occ_sim with
+# --announce-obstacles false: these announcements replace the track's own.
 name: t32_iprofile_10mm
 description: Table 3.2 No.6-10, I-profile 10 mm, 10 mm/s, announced 100 mm ahead
 segments:

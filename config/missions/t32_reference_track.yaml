@@ -4,7 +4,8 @@
 # operator 100 mm ahead of its start. Edge starts in leading-wheel travel from the start
 # (front centre at s = -0.150 m): concave 135 at 0.150 m, apex arc (r*pi/2 = 47 mm centred
 # between the kinks at s = 0 and 0.417 m) at 0.335 m, concave 135 at 0.567 m.
-# For runs whose obstacle source is the track, use reference_track.yaml instead.
+# Run occ_sim with --announce-obstacles false (these replace the track's announcements);
+# with the track announcing, use reference_track.yaml instead.
 name: t32_reference_track
 description: Table 3.2 No.6-10, reference track, 10 mm/s, each edge announced 100 mm ahead
 segments:
