@@ -14,7 +14,8 @@ constexpr const char* kFlatTrack =
     "spec: flat\n"
     "slope_deg: 0.0\n"
     "start_s_m: -0.25\n"
-    "end_s_m: 0.25\n";
+    "end_s_m: 0.25\n"
+    "drive_speed_m_s: 0.011\n";
 
 }  // namespace
 

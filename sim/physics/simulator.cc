@@ -95,9 +95,9 @@ struct Simulator::Impl {
   std::array<double, kNumWheels> speed_estimate_rad_s{};
   std::array<double, kNumWheels> last_measured_rad{};
   std::array<int32_t, kNumWheels> status{};
+  std::array<bool, kNumWheels> voltage_limited{}, current_limited{};
   bool enabled = true;
   int64_t rejected = 0;
-  bool last_rejected = false;
 
   // Motor currents at the current time and the transient part held over a substep.
   std::array<double, kNumWheels> current_a{};
@@ -277,14 +277,12 @@ void Simulator::Impl::ControlUpdate() {
     const bool clipped_high = unclipped > v, clipped_low = unclipped < v;
     if (!(clipped_high && error > 0) && !(clipped_low && error < 0)) integral_rad[i] += error * dt;
     voltage_v[i] = v;
-    int32_t st = kStatusEnabled;
-    if (clipped_high || clipped_low) {
-      const bool at_supply = std::abs(v) >= c.supply_voltage_v - 1e-12;
-      st |= at_supply ? kStatusVoltageLimited : kStatusCurrentLimited;
-    }
-    if (!enabled) st &= ~kStatusEnabled;
-    if (last_rejected) st |= kStatusTargetRejected;
-    status[i] = st;
+    const bool clipped = clipped_high || clipped_low;
+    const bool at_supply = std::abs(v) >= c.supply_voltage_v - 1e-12;
+    voltage_limited[i] = clipped && at_supply;
+    current_limited[i] = clipped && !at_supply;
+    // What a CiA 402 drive reports: Operation Enabled while it follows targets.
+    status[i] = enabled ? motor_status::kOperationEnabled : 0;
   }
 }
 
@@ -503,7 +501,6 @@ const SensorReadings& Simulator::Step(const std::array<double, kNumWheels>& targ
   Impl& s = *impl_;
   bool finite = true;
   for (double t : target) finite = finite && std::isfinite(t);
-  s.last_rejected = !finite;
   if (finite) {
     for (int i = 0; i < kNumWheels; ++i) s.target_rad_s[i] = s.robot.motor_sign[i] * target[i];
   } else {
@@ -565,6 +562,8 @@ Truth Simulator::truth() const {
     t.motor_current_a[i] = s.current_a[i];
     t.motor_angle_rad[i] = s.x[kAlpha + i];
   }
+  t.current_limited = s.current_limited;
+  t.voltage_limited = s.voltage_limited;
   t.yaw_rad = s.x[kYaw];
   t.yaw_rate_rad_s = s.x[kYawRate];
   t.plane_x_m = s.plane_x_m;

@@ -16,6 +16,7 @@
 #include <memory>
 #include <random>
 
+#include "common/motor_status.h"
 #include "common/robot_config.h"
 #include "kinematics/profile.h"
 #include "sim/physics/body_table.h"
@@ -39,7 +40,7 @@ struct SensorReadings {
   std::array<double, kNumWheels> velocity_rad_s{};
   std::array<double, kNumWheels> current_a{};
   std::array<double, kNumWheels> voltage_v{};
-  std::array<int32_t, kNumWheels> status{};
+  std::array<int32_t, kNumWheels> status{};  // src/common/motor_status.h bits
 };
 
 // Ground truth; per-wheel values positive = forward (wheel side).
@@ -58,6 +59,8 @@ struct Truth {
   std::array<double, kNumWheels> traction_force_n{};
   std::array<double, kNumWheels> motor_current_a{};
   std::array<double, kNumWheels> motor_angle_rad{};  // forward sign, true (unquantised)
+  std::array<bool, kNumWheels> current_limited{};    // drive output clipped at the current limit
+  std::array<bool, kNumWheels> voltage_limited{};    // drive output clipped at the supply
   double yaw_rad = 0.0, yaw_rate_rad_s = 0.0;
   double plane_x_m = 0.0, plane_y_m = 0.0;
   bool detached = false;
@@ -103,8 +106,9 @@ class Simulator {
 
   // Advances one tick with these motor speed targets (motor side, motor sign convention,
   // rad/s, as in motor_cmd_t) and returns the readings at the tick's end. A target set
-  // with a non-finite value is rejected and counted; the drives keep their previous
-  // targets. enable = false: the drives hold zero speed.
+  // with a non-finite value is rejected and counted (rejected_commands()); the drives keep
+  // their previous targets. enable = false: the drives hold zero speed (status without
+  // kOperationEnabled).
   const SensorReadings& Step(const std::array<double, kNumWheels>& motor_target_rad_s,
                              bool enable = true);
 

@@ -38,7 +38,7 @@ Track ReadTrack(const ConfigReader& c) {
   t.slope_deg = c.GetDouble("slope_deg", 0.0, Range::Closed(-180.0, 180.0));
   t.start_s_m = c.GetDouble("start_s_m", Range::Closed(-10.0, 10.0));
   t.end_s_m = c.GetDouble("end_s_m", Range::Closed(-10.0, 10.0));
-  t.drive_speed_m_s = c.GetDouble("drive_speed_m_s", {0.0, 0.2, true, false});
+  t.drive_speed_m_s = c.GetDouble("drive_speed_m_s", 0.01, {0.0, 0.2, true, false});
   if (c.Has("obstacles")) {
     for (const ConfigReader& o : c.Children("obstacles")) t.obstacles.push_back(ReadObstacle(o));
   }

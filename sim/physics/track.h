@@ -29,7 +29,7 @@ struct Track {
   double slope_deg = 0.0;
   double start_s_m = -0.2;        // front wheel centre at start (s = 0 at the first corner feature)
   double end_s_m = 0.2;           // the run is over when the rear wheel centre passes this
-  double drive_speed_m_s = 0.01;  // rim speed of the leading wheels
+  double drive_speed_m_s = 0.01;  // rim speed of the leading wheels (optional, default 10 mm/s)
   std::vector<ObstacleAnnouncement> obstacles;
 };
 

@@ -144,10 +144,7 @@ TEST(Simulator, NonFiniteCommandIsRejectedCountedAndTheDrivesHoldTheirTargets) {
   const double speed_before = sim.truth().speed_m_s;
   std::array<double, kNumWheels> bad = targets;
   bad[2] = std::nan("");
-  for (int k = 0; k < 250; ++k) {
-    const SensorReadings& s = sim.Step(bad);
-    EXPECT_TRUE(s.status[0] & kStatusTargetRejected);
-  }
+  for (int k = 0; k < 250; ++k) sim.Step(bad);
   bad[2] = targets[2];
   bad[1] = INFINITY;
   sim.Step(bad);
@@ -158,8 +155,7 @@ TEST(Simulator, NonFiniteCommandIsRejectedCountedAndTheDrivesHoldTheirTargets) {
     EXPECT_TRUE(std::isfinite(sim.sensors().current_a[i]));
     EXPECT_NEAR(sim.sensors().velocity_rad_s[i], targets[i], 0.1 * std::abs(targets[i]));
   }
-  sim.Step(targets);
-  EXPECT_FALSE(sim.sensors().status[0] & kStatusTargetRejected);
+  EXPECT_TRUE(motor_status::Usable(sim.sensors().status[0]));
 }
 
 TEST(Simulator, DisabledDrivesHoldZeroSpeed) {
@@ -167,7 +163,7 @@ TEST(Simulator, DisabledDrivesHoldZeroSpeed) {
   Simulator sim(robot, FlatTrack(90.0), SimOptions{});  // on a wall: gravity pulls down
   for (int k = 0; k < 1000; ++k) sim.Step(EqualTargets(robot, 0.02), false);
   EXPECT_LT(std::abs(sim.truth().speed_m_s), 1e-4);
-  EXPECT_FALSE(sim.sensors().status[0] & kStatusEnabled);
+  EXPECT_FALSE(sim.sensors().status[0] & motor_status::kOperationEnabled);
 }
 
 TEST(Simulator, SameSeedSameRunOtherSeedOtherMotors) {
@@ -258,6 +254,20 @@ TEST(Validation, EnergyBalanceClosesOnAShortWallClimb) {
 // Normal force = magnet + gravity component: m g / 4 per wheel on the floor, minus that
 // overhead, nothing on a wall except the moment of the weight about the contacts
 // (weight x r / a moved from the front pair to the rear pair when driving up).
+TEST(Simulator, EnabledDrivesReportUsableStatusEvenAtTheCurrentLimit) {
+  const RobotConfig robot = ShippedRobot();
+  Simulator sim(robot, LoadTrack("sim/tracks/concave_90.yaml"), SimOptions{});
+  bool limited = false;
+  for (int k = 0; !sim.finished() && sim.time_s() < 60.0; ++k) {
+    const SensorReadings& s = sim.Step(EqualTargets(robot, 0.01));
+    for (int i = 0; i < kNumWheels; ++i) ASSERT_EQ(s.status[i], motor_status::kOperationEnabled);
+    if (k % 10 == 0) {
+      for (bool b : sim.truth().current_limited) limited = limited || b;
+    }
+  }
+  EXPECT_TRUE(limited) << "equal speeds over a 90° edge reach the current limit";
+}
+
 TEST(Validation, NormalForcesCarryMagnetsAndGravityOfTheRotatedGround) {
   const RobotConfig robot = ShippedRobot();
   const double quarter = robot.mass_kg * kG / 4;
