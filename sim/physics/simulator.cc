@@ -102,7 +102,9 @@ struct Simulator::Impl {
   // Motor currents at the current time and the transient part held over a substep.
   std::array<double, kNumWheels> current_a{};
   std::array<double, kNumWheels> transient_mean_a{};
-  std::array<double, kNumWheels> decay{};  // exp(-h R / L) for the substep length decay_h
+  std::array<double, kNumWheels> decay{};
+  std::array<double, kNumWheels>
+      electrical_tau_s{};  // L / R  // exp(-h R / L) for the substep length decay_h
   double decay_h = -1.0;
   double speed_filter_gain = 1.0;
 
@@ -244,6 +246,7 @@ void Simulator::Impl::PrecomputeConstants() {
     c.coulomb = m.coulomb_nm;
     c.eta_mean = 0.5 * (1.0 / m.gear_efficiency + m.gear_efficiency);
     c.eta_half_gap = 0.5 * (1.0 / m.gear_efficiency - m.gear_efficiency);
+    electrical_tau_s[i] = m.inductance_h / m.resistance_ohm;
   }
 }
 
@@ -297,7 +300,7 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
   double q_sigma = robot.mass_kg * gravity.dot(jac.dcom);
   double q_yaw = 0.0;
   double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
-  double inv_speed = 0.0, rolling_sign = 0.0;
+  double inv_speed = 0.0, rolling_sign = 0.0, creep = 0.0, inv_compliance = 0.0;
   // Wheel order FL, FR, RR, RL: 0/1 are the front pair, 2/3 the rear pair.
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorConstants& m = q.motor[i];
@@ -310,11 +313,12 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
     if (i == 0 || i == 2 || yaw_rate != 0.0) {
       inv_speed = 1.0 / std::sqrt(v * v + q.creep_speed2);
       rolling_sign = q.shared_sqrt ? v * inv_speed : Smooth(v, robot.contact.rolling_smoothing_m_s);
+      creep = q.creep * inv_speed;
+      inv_compliance = 1.0 / (q.r * creep + q.c_over_r);
     }
     const double rolling = q.rolling * normal * rolling_sign;
     const double a = q.k * s[kDelta + i] + q.c * (omega * q.inv_gear - pitch_rate - v * q.inv_r);
-    const double creep = q.creep * inv_speed;
-    double slip = (a - q.r * rolling) / (q.r * creep + q.c_over_r);
+    double slip = (a - q.r * rolling) * inv_compliance;
     double traction = creep * slip;
     const double limit = q.mu * normal;
     if (std::abs(traction) > limit) {
@@ -418,6 +422,7 @@ void Simulator::Impl::UpdateNormalForces() {
 // transient (L/R ~ 56 us) is integrated exactly, the rest by Runge-Kutta.
 void Simulator::Impl::Substep(double h) {
   std::array<double, kNumWheels> transient0{};
+  const double inv_h = 1.0 / h;
   if (h != decay_h) {
     for (int i = 0; i < kNumWheels; ++i) {
       decay[i] = std::exp(-h * motors[i].resistance_ohm / motors[i].inductance_h);
@@ -427,10 +432,11 @@ void Simulator::Impl::Substep(double h) {
   double extra_resistive = 0.0;
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorInstance& m = motors[i];
-    const double tau = m.inductance_h / m.resistance_ohm;
-    const double quasi = (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) / m.resistance_ohm;
+    const double tau = electrical_tau_s[i];
+    const double quasi =
+        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.motor[i].inv_resistance;
     transient0[i] = current_a[i] - quasi;
-    transient_mean_a[i] = transient0[i] * tau * (1.0 - decay[i]) / h;
+    transient_mean_a[i] = transient0[i] * tau * (1.0 - decay[i]) * inv_h;
     // Exact integral of R * i_tr^2 minus what the held mean puts into the RK accumulator.
     const double d2 = transient0[i] * transient0[i];
     extra_resistive += m.resistance_ohm * (d2 * 0.5 * tau * (1.0 - decay[i] * decay[i]) -
@@ -457,7 +463,8 @@ void Simulator::Impl::Substep(double h) {
 
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorInstance& m = motors[i];
-    const double quasi = (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) / m.resistance_ohm;
+    const double quasi =
+        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.motor[i].inv_resistance;
     current_a[i] = quasi + transient0[i] * decay[i];
   }
 }
