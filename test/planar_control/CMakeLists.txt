@@ -26,4 +26,8 @@ endif()
 if(TARGET occ_sim_node)
   occ_test(cascade_memq_test SOURCES cascade_memq_test.cc
            DEPS occ_planar_control_lib occ_drivetrain_lib occ_teleop_lib occ_sim_node)
+  occ_test(cascade_memq_mission_test SOURCES cascade_memq_test.cc
+           DEPS occ_planar_control_lib occ_drivetrain_lib occ_teleop_lib occ_sim_node
+           LABELS integration)
+  target_compile_definitions(cascade_memq_mission_test PRIVATE CASCADE_FULL_MISSION)
 endif()

@@ -1,7 +1,9 @@
 // The cascade composed in one process on memq://: the simulator's physics library in
 // lockstep with the real drivetrain, planar control and mission nodes (the same classes
-// the binaries run). Fast and deterministic, so it also runs under the sanitizers; the
-// multi-process version over udpm is cascade_sim_test.sh.
+// the binaries run). The multi-process version over udpm is cascade_sim_test.sh.
+// Built twice: CASCADE_FULL_MISSION (label integration, 0.5 s in release, too slow for
+// the Debug sanitizer build) runs the whole acceptance mission; the unit build checks a
+// short lockstep run for determinism, under the sanitizers too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,6 +82,7 @@ RunResult RunMission(const std::string& mission_file, double duration_s) {
   return r;
 }
 
+#ifdef CASCADE_FULL_MISSION
 TEST(CascadeInProcess, StraightTurnStopMissionMeetsDistanceAndHeadingAndEndsAtRest) {
   // 15 s straight + 7.85 s turn + 2 s stop + 0.5 s of stops before the source exits.
   const RunResult r = RunMission("config/missions/straight_turn_stop.yaml", 25.5);
@@ -100,13 +103,17 @@ TEST(CascadeInProcess, StraightTurnStopMissionMeetsDistanceAndHeadingAndEndsAtRe
               heading * 180.0 / M_PI, static_cast<long>(r.ticks));
 }
 
-TEST(CascadeInProcess, LockstepRunIsDeterministic) {
-  const RunResult a = RunMission("config/missions/straight_turn_stop.yaml", 17.0);
-  const RunResult b = RunMission("config/missions/straight_turn_stop.yaml", 17.0);
+#else
+TEST(CascadeInProcess, LockstepRunIsDeterministicAndDrivesTheCommandedSpeed) {
+  const RunResult a = RunMission("config/missions/straight_turn_stop.yaml", 2.0);
+  const RunResult b = RunMission("config/missions/straight_turn_stop.yaml", 2.0);
+  // 2 s at 20 mm/s after a 0.2 s ramp at 0.1 m/s^2: 40 mm - 2 mm.
+  EXPECT_NEAR(a.end.plane_x_m - a.start.plane_x_m, 0.038, 0.01 * 0.038);
   EXPECT_EQ(a.end.plane_x_m, b.end.plane_x_m);
   EXPECT_EQ(a.end.plane_y_m, b.end.plane_y_m);
   EXPECT_EQ(a.end.yaw_rad, b.end.yaw_rad);
 }
+#endif
 
 }  // namespace
 }  // namespace occ
