@@ -30,6 +30,7 @@ struct RunResult {
   bool commands_zero_at_end = false;
   bool mission_done = false;
   int64_t ticks = 0;
+  std::vector<sim::Truth> trace;  // after every tick
 };
 
 RunResult RunMission(const std::string& mission_file, double duration_s) {
@@ -51,7 +52,7 @@ RunResult RunMission(const std::string& mission_file, double duration_s) {
 
   RunResult r;
   r.start = simulator.truth();
-  std::vector<sim::Truth> trace;
+  std::vector<sim::Truth>& trace = r.trace;
   const int64_t ticks = std::llround(duration_s / simulator.tick_s());
   // Until the duration, or the mission source has sent its last stop and exits (a real
   // planar control would then wait teleop_sync_wait_s once and go on without it).
@@ -101,6 +102,39 @@ TEST(CascadeInProcess, StraightTurnStopMissionMeetsDistanceAndHeadingAndEndsAtRe
   EXPECT_TRUE(r.commands_zero_at_end);
   std::printf("distance %.3f mm, heading %.3f deg over %ld ticks\n", 1e3 * dist,
               heading * 180.0 / M_PI, static_cast<long>(r.ticks));
+}
+
+// Thesis Table 3.1 No.4 as a mission: turns on the spot of +90 and -90 deg leave the
+// heading where it was and do not translate; then 10 s at v = 20 mm/s, omega = 0.1 rad/s
+// is an arc of radius v / omega = 0.2 m through 1 rad: chord 2 R sin(0.5) = 191.8 mm at
+// half the turn. Bounds as for the acceptance mission: 1 % on lengths, 5 % on angles.
+TEST(CascadeInProcess, CurvesMissionTurnsBackOnTheSpotAndFollowsTheCommandedArc) {
+  const teleop::Mission m = teleop::LoadMission("config/missions/t31_no4_curves.yaml");
+  const RunResult r =
+      RunMission("config/missions/t31_no4_curves.yaml", m.duration_s() + m.end_hold_s + 0.1);
+  EXPECT_TRUE(r.mission_done);
+  const double spot_turns_s = m.segments[0].duration_s + m.segments[1].duration_s +
+                              m.segments[2].duration_s + m.segments[3].duration_s;
+  const sim::Truth* before_curve = nullptr;
+  for (const sim::Truth& t : r.trace) {
+    if (t.time_s <= spot_turns_s) before_curve = &t;
+  }
+  ASSERT_NE(before_curve, nullptr);
+  EXPECT_NEAR(before_curve->yaw_rad - r.start.yaw_rad, 0.0, 0.05 * M_PI / 2);
+  EXPECT_NEAR(before_curve->plane_x_m - r.start.plane_x_m, 0.0, 0.001);
+  const double chord = std::hypot(r.end.plane_x_m - before_curve->plane_x_m,
+                                  r.end.plane_y_m - before_curve->plane_y_m);
+  const double turned = r.end.yaw_rad - before_curve->yaw_rad;
+  const double chord_angle = std::atan2(r.end.plane_y_m - before_curve->plane_y_m,
+                                        r.end.plane_x_m - before_curve->plane_x_m) -
+                             before_curve->yaw_rad;
+  std::printf(
+      "after the spot turns: yaw %.3f deg; arc: chord %.2f mm at %.2f deg, turned %.2f deg\n",
+      (before_curve->yaw_rad - r.start.yaw_rad) * 180.0 / M_PI, 1e3 * chord,
+      chord_angle * 180.0 / M_PI, turned * 180.0 / M_PI);
+  EXPECT_NEAR(chord, 2 * 0.2 * std::sin(0.5), 0.01 * 2 * 0.2 * std::sin(0.5));
+  EXPECT_NEAR(turned, 1.0, 0.05);
+  EXPECT_NEAR(chord_angle, 0.5, 0.05 * 0.5);
 }
 
 #else
