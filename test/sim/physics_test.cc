@@ -254,20 +254,6 @@ TEST(Validation, EnergyBalanceClosesOnAShortWallClimb) {
 // Normal force = magnet + gravity component: m g / 4 per wheel on the floor, minus that
 // overhead, nothing on a wall except the moment of the weight about the contacts
 // (weight x r / a moved from the front pair to the rear pair when driving up).
-TEST(Simulator, EnabledDrivesReportUsableStatusEvenAtTheCurrentLimit) {
-  const RobotConfig robot = ShippedRobot();
-  Simulator sim(robot, LoadTrack("sim/tracks/concave_90.yaml"), SimOptions{});
-  bool limited = false;
-  for (int k = 0; !sim.finished() && sim.time_s() < 60.0; ++k) {
-    const SensorReadings& s = sim.Step(EqualTargets(robot, 0.01));
-    for (int i = 0; i < kNumWheels; ++i) ASSERT_EQ(s.status[i], motor_status::kOperationEnabled);
-    if (k % 10 == 0) {
-      for (bool b : sim.truth().current_limited) limited = limited || b;
-    }
-  }
-  EXPECT_TRUE(limited) << "equal speeds over a 90° edge reach the current limit";
-}
-
 TEST(Validation, NormalForcesCarryMagnetsAndGravityOfTheRotatedGround) {
   const RobotConfig robot = ShippedRobot();
   const double quarter = robot.mass_kg * kG / 4;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "common/motor_status.h"
 #include "sim/physics/measures.h"
 #include "sim_test_util.h"
 
@@ -110,6 +111,20 @@ TEST(Validation, ExactMotorRatioRemovesTheFrontRearFight) {
       EXPECT_GT(peak, 0.0) << name << " edge " << e;
     }
   }
+}
+
+TEST(Validation, EnabledDrivesReportUsableStatusEvenAtTheCurrentLimit) {
+  const RobotConfig robot = ShippedRobot();
+  Simulator sim(robot, LoadTrack("sim/tracks/concave_90.yaml"), SimOptions{});
+  bool limited = false;
+  for (int k = 0; !sim.finished() && sim.time_s() < 60.0; ++k) {
+    const SensorReadings& s = sim.Step(EqualTargets(robot, 0.01));
+    for (int i = 0; i < kNumWheels; ++i) ASSERT_EQ(s.status[i], motor_status::kOperationEnabled);
+    if (k % 10 == 0) {
+      for (bool b : sim.truth().current_limited) limited = limited || b;
+    }
+  }
+  EXPECT_TRUE(limited) << "equal speeds over a 90° edge reach the current limit";
 }
 
 // Table D.1 method on the uncontrolled reference run (net pitch change zero).
