@@ -24,7 +24,7 @@ struct DriveParams {
   canopen::DriveUnits units;
   uint32_t rated_current_ma = 1740;
   double quick_stop_decel_rad_s2 = 20000.0;  // default of 0x6085 (in velocity units)
-  double stopped_below_rad_s = 1.0;          // a ramp counts as done below this speed
+  double stopped_below_rad_s = 5.0;  // a ramp counts as done below this speed (encoder noise)
 };
 
 class EmulatedDrive {

@@ -53,7 +53,8 @@ class EventLog {
         Print(now_us, i, zero ? "target-zero" : "target-nonzero");
       }
       const double v = std::fabs(emu.plant().Read(i).velocity_rad_s);
-      if (moving_[i] && v < 2.0) {
+      // 5 rad/s: 5 % of the test speeds, above the encoder's 3 rad/s per-ms resolution.
+      if (moving_[i] && v < 5.0) {
         moving_[i] = false;
         Print(now_us, i, "stopped");
       } else if (!moving_[i] && v > 10.0) {

@@ -22,8 +22,8 @@ constexpr const char* kFlatTrack =
 PhysicsPlant::PhysicsPlant(const std::string& robot_file, const std::string& track_file,
                            double dt_s) {
   const RobotConfig robot = LoadRobotConfig(robot_file);
-  const sim::Track track = track_file.empty() ? sim::ParseTrack(kFlatTrack, "<flat plate>")
-                                              : sim::LoadTrack(track_file);
+  const sim::Track track =
+      track_file.empty() ? sim::ParseTrack(kFlatTrack, "<flat plate>") : sim::LoadTrack(track_file);
   sim::SimOptions options;
   options.tick_s = dt_s;
   sim_ = std::make_unique<sim::Simulator>(robot, track, options);

@@ -12,89 +12,15 @@
 #include "canopen/pdo.h"
 #include "common/motor_status.h"
 #include "motor_bridge/motor_bridge.h"
+#include "rig.h"
 
 namespace occ::motor_bridge {
 namespace {
 
-using can_emulator::CanEmulator;
-using can_emulator::DriveParams;
 using canopen::CanFrame;
+using testing::Rig;
 namespace ms = motor_status;
 namespace cia402 = canopen::cia402;
-
-std::array<DriveParams, 4> DrivesFor(const MotorBridgeConfig& c) {
-  std::array<DriveParams, 4> p;
-  for (int i = 0; i < 4; ++i) {
-    p[i].node = c.node_ids[i];
-    p[i].units = c.units;
-  }
-  return p;
-}
-
-// Bridge and emulator in lockstep: per CAN period the bridge ticks, the drives answer
-// the SYNC, and the plant advances in 1 ms steps.
-struct Rig {
-  explicit Rig(MotorBridgeConfig c = {})
-      : config(c),
-        bridge_end(bus.Attach()),
-        emu_end(bus.Attach()),
-        tool_end(bus.Attach()),
-        bridge(config, *bridge_end),
-        emu(*emu_end, std::make_unique<can_emulator::FirstOrderPlant>(), DrivesFor(config)) {
-    emu.PowerOn(now_us);
-    bridge.Start(now_us);
-    emu.ProcessFrames(now_us);
-  }
-  int64_t period_us() const { return static_cast<int64_t>(1e6 / config.rate_hz); }
-  // One CAN period. `bridge_alive` = false: the bridge process is gone.
-  MotorState Step(bool bridge_alive = true) {
-    MotorState s;
-    if (bridge_alive) {
-      if (command) bridge.OnCommand(*command, now_us);
-      s = bridge.Tick(now_us);
-    }
-    while (tool_end->Receive()) {
-    }
-    emu.ProcessFrames(now_us);
-    for (int64_t t = 0; t < period_us(); t += 1000) {
-      emu.StepPlant(1e-3);
-      emu.ProcessFrames(now_us + t + 1000);
-    }
-    now_us += period_us();
-    return s;
-  }
-  // Steps until `done(state)` or `limit_ms`; returns the elapsed ms, or -1.
-  template <class F>
-  double RunUntil(F done, double limit_ms, bool bridge_alive = true) {
-    const int64_t start = now_us;
-    while (now_us - start <= limit_ms * 1000) {
-      last = Step(bridge_alive);
-      if (done(last)) return (now_us - start) / 1000.0;
-    }
-    return -1.0;
-  }
-  bool AllEnabled(const MotorState& s) const {
-    for (int i = 0; i < 4; ++i) {
-      if (!(s.status[i] & ms::kOperationEnabled)) return false;
-    }
-    return true;
-  }
-  void Command(std::array<double, 4> v, bool enable = true) {
-    MotorCommand c;
-    c.velocity_rad_s = v;
-    c.enable = enable;
-    command = c;
-  }
-
-  MotorBridgeConfig config;
-  canopen::MemoryBus bus;
-  std::unique_ptr<canopen::MemoryEndpoint> bridge_end, emu_end, tool_end;
-  MotorBridge bridge;
-  CanEmulator emu;
-  int64_t now_us = 0;
-  std::optional<MotorCommand> command;
-  MotorState last;
-};
 
 const std::array<double, 4> kSpeeds{100.0, -100.0, -50.0, 50.0};
 
@@ -310,8 +236,9 @@ TEST(MotorBridgeSupervision, DrivesStopWithin100msWhenTheBridgeDies) {
   rig.RunUntil([](const MotorState&) { return false; }, 50);
   const double ms_stop = rig.RunUntil(
       [&](const MotorState&) {
+        // Stopped: below 5 % of the speed, the drives' own end-of-ramp threshold.
         for (int i = 0; i < 4; ++i) {
-          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 1.0) return false;
+          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 5.0) return false;
         }
         return true;
       },

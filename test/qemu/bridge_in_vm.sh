@@ -1,17 +1,21 @@
 #!/bin/sh
 # Runs inside the VM (chrooted into the host root, see vm_run.sh): vcan0 up, LCM on lo,
 # then occ_can_emulator + occ_motor_bridge on vcan0 and the scenario probe.
-#   bridge_in_vm.sh REPO_ROOT BIN_DIR PROBE PLANT [RATES]
+#   bridge_in_vm.sh REPO_ROOT BIN_DIR PROBE "PLANTS" [RATES]
+# PLANTS: emulator plants to run the scenario with, in one boot ("first-order physics").
 # RATES (default "500"): CAN cycle rates to try in order. The probe skips (77) when
 # the VM cannot hold a rate (TCG on a loaded host); the next, slower one is tried.
 set -u
-repo=$1 bin=$2 probe=$3 plant=$4 rates=${5:-500}
+repo=$1 bin=$2 probe=$3 plants=$4 rates=${5:-500}
 ip link add dev vcan0 type vcan && ip link set vcan0 up || { echo "vcan0 setup failed"; exit 2; }
 ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo ||
   { echo "lo multicast setup failed"; exit 2; }
 cd "$repo" || exit 2
 # Real-time priorities as on the robot: bridge above the drives above the cascade.
 rt() { prio=$1; shift; if chrt -f "$prio" true 2>/dev/null; then chrt -f "$prio" "$@"; else "$@"; fi; }
+# Exit: the first failure's code; 77 (skip) only if every plant skipped.
+final=77
+for plant in $plants; do
 rc=77
 for rate in $rates; do
   echo "=== CAN cycle $rate Hz, plant $plant ==="
@@ -33,4 +37,7 @@ for rate in $rates; do
   grep -v '^EVENT' /tmp/emu.log | head -n 10
   [ "$rc" -eq 77 ] || break
 done
+if [ "$rc" -ne 77 ] && [ "$final" -eq 77 -o "$final" -eq 0 ]; then final=$rc; fi
+done
+rc=$final
 exit $rc

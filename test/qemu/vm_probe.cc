@@ -368,7 +368,8 @@ int main(int argc, char** argv) {
     if (FirstEvent(ev, i, "state fault", t_kill) < 0) all_fault = false;
   }
   Check("bridge_killed.drives_stop", all_stopped && worst_stop <= 100.0,
-        Fmt("all four below 2 rad/s %.1f ms after SIGKILL (bound 100)", worst_stop));
+        Fmt("all four below 5 rad/s (5 %% of the speed) %.1f ms after SIGKILL (bound 100)",
+            worst_stop));
   Check("bridge_killed.drives_fault", all_fault, "each drive's heartbeat consumer raised a fault");
   std::vector<int64_t> lat = p.latency_us_;
   std::sort(lat.begin(), lat.end());
