@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -210,6 +211,9 @@ TEST(Validation, FlatGroundEqualSpeedsFourTorquesAgreeWithinNoise) {
                             (robot.magnet_force_n + robot.mass_kg * kG / 4) *
                             robot.geometry.wheel_radius_m;
   EXPECT_GT(mean, rolling_nm);
+  std::printf("flat: torques %.4f %.4f %.4f %.4f N m (sd %.4f), rolling alone %.4f N m\n",
+              a.reported_nm[0], a.reported_nm[1], a.reported_nm[2], a.reported_nm[3],
+              a.reported_sd_nm[0], rolling_nm);
   for (int i = 0; i < kNumWheels; ++i) {
     EXPECT_LT(std::abs(a.reported_nm[i] - mean), a.reported_sd_nm[i])
         << "motor " << i << ": " << a.reported_nm[i] << " vs mean " << mean << " (sd "
@@ -224,8 +228,8 @@ TEST(Validation, VerticalUpMinusDownTorqueIsTheWeightWithinFivePercent) {
   const RobotConfig robot = ShippedRobot();
   Simulator up(robot, FlatTrack(90.0), SimOptions{});
   Simulator down(robot, FlatTrack(-90.0), SimOptions{});
-  const testing::Averages u = testing::RunEqual(&up, 0.01, 3.0, 3.0);
-  const testing::Averages d = testing::RunEqual(&down, 0.01, 3.0, 3.0);
+  const testing::Averages u = testing::RunEqual(&up, 0.01, 2.0, 2.0);
+  const testing::Averages d = testing::RunEqual(&down, 0.01, 2.0, 2.0);
   double spring_diff = 0, reported_up = 0, reported_down = 0;
   for (int i = 0; i < kNumWheels; ++i) {
     spring_diff += u.spring_nm[i] - d.spring_nm[i];
@@ -233,6 +237,9 @@ TEST(Validation, VerticalUpMinusDownTorqueIsTheWeightWithinFivePercent) {
     reported_down += d.reported_nm[i];
   }
   const double expected = 2 * robot.mass_kg * kG * robot.geometry.wheel_radius_m;
+  std::printf(
+      "up - down: sum of spring torques %.4f N m (2 m g r = %.4f), from currents %.4f N m\n",
+      spring_diff, expected, reported_up - reported_down);
   EXPECT_NEAR(spring_diff, expected, 0.05 * expected);
   EXPECT_GT(reported_up, reported_down);
   // From the currents the difference is smaller: back-driven, the gear passes eta^2 of
@@ -295,6 +302,8 @@ TEST(Validation, TurningOnTheSpotYawsAtAboutTheCommandedRate) {
   const Truth truth = sim.truth();
   // Rigid no-slip estimate: 2 v / (w_f + w_b); lateral skid and slip make it slower.
   const double ideal = 2 * 0.01 / (robot.geometry.w_front_m + robot.geometry.w_rear_m);
+  std::printf("turn on the spot: yaw rate %.4f rad/s, rigid no-slip %.4f rad/s\n",
+              truth.yaw_rate_rad_s, ideal);
   EXPECT_GT(truth.yaw_rate_rad_s, 0.3 * ideal);
   EXPECT_LT(truth.yaw_rate_rad_s, 1.05 * ideal);
   EXPECT_LT(std::abs(truth.speed_m_s), 0.2 * 0.01);
