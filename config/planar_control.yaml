@@ -1,11 +1,14 @@
 # Planar control (src/planar_control/README.md). Track widths w_front_m / w_rear_m come
 # from config/robot.yaml. SI units.
 
-# Commands beyond these are rejected and counted, not clipped. 0.1 m/s is the simulated
-# motors' no-load rim speed (robot.yaml); a 1 rad/s turn on the spot needs 0.16 m/s at
-# the front wheels, which the drivetrain's speed limit then caps.
+# Commands beyond these are rejected and counted, not clipped.
 max_linear_speed_m_s: 0.10
 max_angular_speed_rad_s: 1.0
+# A command whose fastest wheel (|v| + |omega| * w_front) would exceed this is scaled down
+# as a whole, keeping its turning radius. Equal to the drivetrain's max_speed_m_s: 0.1 m/s
+# is the simulated motors' no-load rim speed (robot.yaml); a 1 rad/s turn on the spot
+# would need 0.16 m/s at the front wheels.
+max_wheel_speed_m_s: 0.10
 
 # Ramps of the commanded body speeds. 0.1 m/s^2 reaches the thesis' 20 mm/s in 0.2 s;
 # a smooth start keeps the drivetrain from winding up (DESIGN.md §6).

@@ -14,6 +14,8 @@ PlanarConfig ReadPlanarConfig(const ConfigReader& c, const RobotConfig& robot) {
   p.w_rear_m = robot.geometry.w_rear_m;
   p.max_linear_speed_m_s = c.GetDouble("max_linear_speed_m_s", Range::Closed(1e-3, 1.0));
   p.max_angular_speed_rad_s = c.GetDouble("max_angular_speed_rad_s", Range::Closed(1e-3, 10.0));
+  p.max_wheel_speed_m_s =
+      c.GetDouble("max_wheel_speed_m_s", p.max_wheel_speed_m_s, Range::Closed(1e-3, 1.0));
   p.linear_accel_m_s2 = c.GetDouble("linear_accel_m_s2", Range::Closed(1e-3, 10.0));
   p.angular_accel_rad_s2 = c.GetDouble("angular_accel_rad_s2", Range::Closed(1e-3, 100.0));
   p.stop_linear_decel_m_s2 = c.GetDouble("stop_linear_decel_m_s2", Range::Closed(1e-3, 10.0));
@@ -50,6 +52,15 @@ std::array<double, kNumWheels> SkidSteer(const BodySpeed& body, double w_front_m
     out[i] = body.linear_m_s + side * body.angular_rad_s * w;
   }
   return out;
+}
+
+BodySpeed LimitWheelSpeed(const BodySpeed& body, double w_front_m, double w_rear_m,
+                          double max_wheel_m_s) {
+  const double peak =
+      std::abs(body.linear_m_s) + std::abs(body.angular_rad_s) * std::max(w_front_m, w_rear_m);
+  if (peak <= max_wheel_m_s) return body;
+  const double k = max_wheel_m_s / peak;
+  return {body.linear_m_s * k, body.angular_rad_s * k};
 }
 
 double RateLimit(double current, double target, double max_rate, double dt_s) {
@@ -97,10 +108,13 @@ PlanarOutput PlanarController::Step(int64_t tick_utime, double dt_s) {
   PlanarOutput out;
   out.state = Classify(tick_utime);
   if (out.state == CommandState::kActive) {
+    const BodySpeed target =
+        LimitWheelSpeed({command_.linear_speed_m_s, command_.angular_speed_rad_s},
+                        config_.w_front_m, config_.w_rear_m, config_.max_wheel_speed_m_s);
     body_.linear_m_s =
-        RateLimit(body_.linear_m_s, command_.linear_speed_m_s, config_.linear_accel_m_s2, dt);
-    body_.angular_rad_s = RateLimit(body_.angular_rad_s, command_.angular_speed_rad_s,
-                                    config_.angular_accel_rad_s2, dt);
+        RateLimit(body_.linear_m_s, target.linear_m_s, config_.linear_accel_m_s2, dt);
+    body_.angular_rad_s =
+        RateLimit(body_.angular_rad_s, target.angular_rad_s, config_.angular_accel_rad_s2, dt);
   } else {
     body_.linear_m_s = RateLimit(body_.linear_m_s, 0.0, config_.stop_linear_decel_m_s2, dt);
     body_.angular_rad_s =

@@ -21,6 +21,10 @@ struct PlanarConfig {
   // must show up in the rejected counter, not as a silently saturated drive.
   double max_linear_speed_m_s = 0.10;
   double max_angular_speed_rad_s = 1.0;
+  // Largest rim speed of any wheel (the drivetrain's max_speed_m_s): a command that would
+  // exceed it is scaled down as a whole, so the turning radius v / omega is kept instead
+  // of the drivetrain clipping single wheels.
+  double max_wheel_speed_m_s = 0.10;
   // Rate limits on the body speeds, applied to commanded motion.
   double linear_accel_m_s2 = 0.10;
   double angular_accel_rad_s2 = 1.0;
@@ -52,6 +56,10 @@ struct BodySpeed {
 // for the front pair and w_rear for the rear pair. Rim speeds, positive = forward,
 // order FL, FR, RR, RL.
 std::array<double, kNumWheels> SkidSteer(const BodySpeed& body, double w_front_m, double w_rear_m);
+
+// Scales (v, omega) down together so that no wheel of SkidSteer() exceeds max_wheel_m_s.
+BodySpeed LimitWheelSpeed(const BodySpeed& body, double w_front_m, double w_rear_m,
+                          double max_wheel_m_s);
 
 // Moves `current` towards `target` by at most max_rate * dt.
 double RateLimit(double current, double target, double max_rate, double dt_s);

@@ -62,6 +62,30 @@ TEST(SkidSteer, TurnOnTheSpotUsesFrontTrackForFrontAndRearTrackForRearWheels) {
   EXPECT_DOUBLE_EQ(s[kRearLeft] + s[kRearRight], 0.0);
 }
 
+TEST(LimitWheelSpeed, FastCommandIsScaledAsAWholeKeepingTheTurningRadius) {
+  const BodySpeed in{0.08, 0.5};  // front-right wheel would need 0.08 + 0.08 = 0.16 m/s
+  const BodySpeed out = LimitWheelSpeed(in, kWf, kWb, 0.10);
+  EXPECT_NEAR(out.linear_m_s / out.angular_rad_s, in.linear_m_s / in.angular_rad_s, 1e-12);
+  const auto s = SkidSteer(out, kWf, kWb);
+  double peak = 0.0;
+  for (double v : s) peak = std::max(peak, std::abs(v));
+  EXPECT_NEAR(peak, 0.10, 1e-12);
+  const BodySpeed slow{0.02, 0.1};
+  EXPECT_EQ(LimitWheelSpeed(slow, kWf, kWb, 0.10).linear_m_s, 0.02);
+  EXPECT_EQ(LimitWheelSpeed(slow, kWf, kWb, 0.10).angular_rad_s, 0.1);
+}
+
+TEST(PlanarController, TurnOnTheSpotAtMaxRateIsCappedAtTheWheelLimit) {
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.0;
+  PlanarController pc(cfg);
+  ASSERT_TRUE(pc.SetCommand(Cmd(0.0, 1.0), 0));
+  int64_t k = 0;
+  const PlanarOutput out = RunTicks(pc, &k, 1000);  // 2 s: ramped to the limit
+  EXPECT_NEAR(out.speed_m_s[kFrontRight], 0.10, 1e-12);
+  EXPECT_NEAR(out.body.angular_rad_s, 0.10 / kWf, 1e-12);
+}
+
 TEST(RateLimit, MovesAtMostRateTimesDtAndStopsAtTarget) {
   EXPECT_DOUBLE_EQ(RateLimit(0.0, 1.0, 0.1, 0.5), 0.05);
   EXPECT_DOUBLE_EQ(RateLimit(0.0, -1.0, 0.1, 0.5), -0.05);
