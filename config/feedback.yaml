@@ -6,9 +6,13 @@ thesis:                # App. C.2, in wheel units
   margin_nm: 0.3
   delta_vel_m_s_per_nm: 0.002
 default:
-  kp_per_nm: 0.15            # speed ratio per N m of side torque difference
-  ki_per_nm_s: 3.0           # speed ratio per N m s
+  # The loop (src/feedback/README.md): side torque difference e ≈ k/r · ∫ mismatch dt with
+  # k/r = 40 N m/rad / 0.03 m = 1333 N m per m/s of mismatch, so kp sets the crossover
+  # k/r · kp and ki/kp the PI zero.
+  kp_m_s_per_nm: 0.02        # speed difference per N m of side torque difference
+  ki_m_s_per_nm_s: 0.8       # speed difference per N m s
   margin_nm: 0.05            # deadband: torque noise floor
-  max_ratio: 0.9             # the follower keeps at least 10 % of the planned speed
-  max_ratio_rate_per_s: 20.0
+  max_slowdown: 1.15         # follower >= (1 - this) * lead: to rest (apex: q_m -> 0) and, to unwind
+                             # a spring wound while it stood, backwards at <= 15 % of the lead speed
+  max_rate_m_s2: 0.5         # rate limit of the correction (the drivetrain's acceleration limit)
   filter_hz: 20.0            # low-pass of the compensated torques (DESIGN.md §6)

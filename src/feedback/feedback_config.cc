@@ -18,12 +18,12 @@ Config Read(const ConfigReader& c, const RobotConfig& robot) {
   }
   if (c.Has("default")) {
     const ConfigReader d = c.Child("default");
-    cfg.kp_per_nm = d.GetDouble("kp_per_nm", cfg.kp_per_nm, Range::Closed(0.0, 100.0));
-    cfg.ki_per_nm_s = d.GetDouble("ki_per_nm_s", cfg.ki_per_nm_s, Range::Closed(0.0, 1000.0));
+    cfg.kp_m_s_per_nm = d.GetDouble("kp_m_s_per_nm", cfg.kp_m_s_per_nm, Range::Closed(0.0, 10.0));
+    cfg.ki_m_s_per_nm_s =
+        d.GetDouble("ki_m_s_per_nm_s", cfg.ki_m_s_per_nm_s, Range::Closed(0.0, 100.0));
     cfg.margin_nm = d.GetDouble("margin_nm", cfg.margin_nm, Range::Closed(0.0, 10.0));
-    cfg.max_ratio = d.GetDouble("max_ratio", cfg.max_ratio, Range::Closed(0.0, 1.0));
-    cfg.max_ratio_rate_per_s =
-        d.GetDouble("max_ratio_rate_per_s", cfg.max_ratio_rate_per_s, Range::Positive());
+    cfg.max_slowdown = d.GetDouble("max_slowdown", cfg.max_slowdown, Range::Closed(0.0, 2.0));
+    cfg.max_rate_m_s2 = d.GetDouble("max_rate_m_s2", cfg.max_rate_m_s2, Range::Positive());
     cfg.filter_hz = d.GetDouble("filter_hz", cfg.filter_hz, Range::Closed(0.1, 1000.0));
     d.Finish();
   }
@@ -49,8 +49,8 @@ Config ParseConfig(const std::string& yaml, const std::string& origin, const Rob
 void ApplyCalibration(const std::string& path, Config* config) {
   const ConfigReader c = ConfigReader::FromFile(path);
   const ConfigReader f = c.Child("feedback");
-  config->kp_per_nm = f.GetDouble("kp_per_nm", Range::Closed(0.0, 100.0));
-  config->ki_per_nm_s = f.GetDouble("ki_per_nm_s", Range::Closed(0.0, 1000.0));
+  config->kp_m_s_per_nm = f.GetDouble("kp_m_s_per_nm", Range::Closed(0.0, 10.0));
+  config->ki_m_s_per_nm_s = f.GetDouble("ki_m_s_per_nm_s", Range::Closed(0.0, 100.0));
   config->margin_nm = f.GetDouble("margin_nm", Range::Closed(0.0, 10.0));
   // The rest of the calibration file (motor constants, fit statistics) is the
   // drivetrain's and the report's; only the feedback section is checked here.

@@ -26,7 +26,7 @@ FeedbackController::FeedbackController(const Config& config) : config_(config) {
 void FeedbackController::Reset() {
   have_state_ = false;
   integral_ = {};
-  ratio_ = {};
+  correction_ = {};
   previous_state_utime_ = -1;
   previous_step_utime_ = -1;
 }
@@ -70,7 +70,7 @@ Speeds FeedbackController::Step(const Speeds& in, Status* status) {
   if (!have_state_ || in.utime - last_state_.utime > config_.stale_timeout_s * 1e6) {
     status->reason = "stale";
     integral_ = {};
-    ratio_ = {};
+    correction_ = {};
     return in;
   }
   if (!AllFinite(in.speed_m_s)) {
@@ -86,7 +86,7 @@ Speeds FeedbackController::Step(const Speeds& in, Status* status) {
   if (!in.enable) {
     status->reason = "disabled";
     integral_ = {};
-    ratio_ = {};
+    correction_ = {};
     return in;
   }
   return config_.mode == Mode::kThesis ? StepThesis(in, status) : StepDefault(in, dt_s, status);
@@ -109,46 +109,66 @@ Speeds FeedbackController::StepThesis(const Speeds& in, Status* status) const {
   return out;
 }
 
+// One side's PI step. e_nm: compensated τ_front − τ_rear in the direction of travel;
+// lead_m_s ≥ 0 the larger input speed, diff_m_s the input's front-minus-rear speed (both
+// in the direction of travel). Returns u, the speed difference to take off (+: front).
+double FeedbackController::CorrectSide(int side, double e_nm, double lead_m_s, double diff_m_s,
+                                       double dt_s) {
+  const double err = Deadband(e_nm, config_.margin_nm);
+  // The reachable u keeps the follower in [(1 − max_slowdown)·lead, lead].
+  const double span = config_.max_slowdown * lead_m_s;
+  const double u_min = diff_m_s - span, u_max = diff_m_s + span;
+  const double increment = config_.ki_m_s_per_nm_s * err * dt_s;
+  const double unclamped = config_.kp_m_s_per_nm * err + integral_[side] + increment;
+  // Anti-windup: integrate only while that does not push u further past its limits.
+  const bool stuck = (unclamped > u_max && err > 0) || (unclamped < u_min && err < 0);
+  if (!stuck) integral_[side] += increment;
+  integral_[side] = std::clamp(integral_[side], u_min - span, u_max + span);
+  const double target = std::clamp(config_.kp_m_s_per_nm * err + integral_[side], u_min, u_max);
+  const double max_step = config_.max_rate_m_s2 * dt_s;
+  correction_[side] += std::clamp(target - correction_[side], -max_step, max_step);
+  correction_[side] = std::clamp(correction_[side], u_min, u_max);
+  return correction_[side];
+}
+
 Speeds FeedbackController::StepDefault(const Speeds& in, double dt_s, Status* status) {
   Speeds out = in;
   double diff_sum = 0.0, correction_sum = 0.0;
   int rear_leads = 0;
+  bool active = false;
   for (int side = 0; side < 2; ++side) {
     const int f = kFront[side], r = kRear[side];
-    const double v_plan = 0.5 * (in.speed_m_s[f] + in.speed_m_s[r]);
-    // Torque in the direction of travel: the pair that is commanded too fast for
-    // the geometry does more of the work.
-    const double direction = v_plan >= 0.0 ? 1.0 : -1.0;
+    // Direction of travel from the faster input wheel; speeds below in that direction.
+    const double fast =
+        std::abs(in.speed_m_s[f]) >= std::abs(in.speed_m_s[r]) ? in.speed_m_s[f] : in.speed_m_s[r];
+    const double direction = fast >= 0.0 ? 1.0 : -1.0;
+    const double lead = std::abs(fast);
+    // The pair that is commanded too fast for the geometry does more of the work.
     const double e = (filtered_torque_nm_[f] - filtered_torque_nm_[r]) * direction;
     diff_sum += e;
-    if (std::abs(v_plan) < config_.min_speed_m_s) {
+    if (lead < config_.min_speed_m_s) {
       status->reason = "resting";
+      integral_[side] = 0.0;
+      correction_[side] = 0.0;
       continue;
     }
-    const double err = Deadband(e, config_.margin_nm);
-    // PI on the ratio d; integrate only while that does not push d further into its limit.
-    const double unclamped =
-        config_.kp_per_nm * err + integral_[side] + config_.ki_per_nm_s * err * dt_s;
-    const bool saturated_same_way =
-        std::abs(unclamped) > config_.max_ratio && (unclamped > 0) == (err > 0);
-    if (!saturated_same_way) integral_[side] += config_.ki_per_nm_s * err * dt_s;
-    integral_[side] = std::clamp(integral_[side], -config_.max_ratio, config_.max_ratio);
-    const double target = std::clamp(config_.kp_per_nm * err + integral_[side], -config_.max_ratio,
-                                     config_.max_ratio);
-    const double max_step = config_.max_ratio_rate_per_s * dt_s;
-    ratio_[side] += std::clamp(target - ratio_[side], -max_step, max_step);
-    // d > 0: the front is too fast for the geometry → the front follows, slowed.
-    const int follower = ratio_[side] > 0.0 ? f : r;
-    const double before = out.speed_m_s[follower];
-    out.speed_m_s[follower] *= 1.0 - std::abs(ratio_[side]);
-    correction_sum += std::abs(out.speed_m_s[follower] - before);
-    if (ratio_[side] > 0.0) ++rear_leads;
-    status->ratio[side] = ratio_[side];
+    const double diff = direction * (in.speed_m_s[f] - in.speed_m_s[r]);
+    const double u = CorrectSide(side, e, lead, diff, dt_s);
+    status->correction_side_m_s[side] = u;
+    // Symmetric lead: the faster pair keeps the lead speed, the other is slowed.
+    const double new_diff = diff - u;
+    const double vf = new_diff >= 0.0 ? lead : lead + new_diff;
+    const double vr = new_diff >= 0.0 ? lead - new_diff : lead;
+    out.speed_m_s[f] = direction * vf;
+    out.speed_m_s[r] = direction * vr;
+    correction_sum += (out.speed_m_s[f] - in.speed_m_s[f]) + (out.speed_m_s[r] - in.speed_m_s[r]);
+    if (new_diff < 0.0) ++rear_leads;
+    active = active || u != 0.0;
   }
   status->torque_diff_nm = 0.5 * diff_sum;
-  status->correction_m_s = -0.5 * correction_sum;
+  status->correction_m_s = 0.5 * correction_sum;
   status->leader = rear_leads == 2 ? 1 : 0;
-  status->active = ratio_[0] != 0.0 || ratio_[1] != 0.0;
+  status->active = active;
   return out;
 }
 

@@ -8,13 +8,21 @@
 // Two laws:
 //  - kThesis: App. C.2 in wheel units: dτ = (τ_FL + τ_FR) − (τ_RR + τ_RL); if
 //    |dτ| > margin, v_rear += delta_vel · dτ. Rear pair only, proportional, no memory.
-//  - kDefault: per side, e = τ_front − τ_rear after load compensation (rotor
-//    acceleration torque removed, 20 Hz low-pass), deadband `margin`, PI with
-//    anti-windup on a speed *ratio* d (so the law is the same at every speed and
-//    backwards). d > 0: the rear must turn faster than the front, so the front is the
-//    follower and is slowed to (1 − d)·v; d < 0: the rear is slowed to (1 + d)·v.
-//    The follower is always slowed, never sped up: no speed exceeds the plan and
-//    none is unbounded, on convex edges too (DESIGN.md §2, "symmetric lead").
+//  - kDefault: per side, e = (τ_front − τ_rear)·sign(v) after load compensation (rotor
+//    acceleration torque removed, 20 Hz low-pass), deadband `margin`, then a PI law
+//    with anti-windup and a rate limit whose output u [m/s] is a speed *difference*:
+//    the commanded front-minus-rear speed becomes (v_f − v_r) − u. The drivetrain is a
+//    spring between the pairs: e ≈ k/r · ∫(speed mismatch) dt (k = 40 N m/rad, r = 30 mm:
+//    1.33 N m per mm of mismatched travel), so e measures the wind-up and its rate is
+//    the mismatch. In speed units the loop gain is k/r · kp whatever the drive speed
+//    (a gain on the speed ratio would make the loop 4x slower at 5 mm/s than at 20);
+//    P on e is P on the wind-up, I on e removes the wind-up a ramp of the needed speed
+//    difference would leave (convex apex: the follower goes from full speed to rest and
+//    back within about 10 mm of travel).
+//    Symmetric lead: after the correction, the pair that must turn faster keeps the
+//    larger input speed and the other is slowed, never below zero: no speed exceeds
+//    the input's and none is unbounded, on convex edges too (DESIGN.md §2). On top of
+//    feedforward the input already carries the geometric ratio and u trims it.
 // Pure: no clock, no LCM; dt comes from the caller (message timestamps).
 #pragma once
 
@@ -32,12 +40,12 @@ struct Config {
   double thesis_margin_nm = 0.3;
   double thesis_delta_vel_m_s_per_nm = 0.002;
   // default mode
-  double kp_per_nm = 0.15;                 // ratio per N m of side torque difference
-  double ki_per_nm_s = 3.0;                // ratio per N m s
-  double margin_nm = 0.05;                 // deadband on |e| (calibrated: torque noise floor)
-  double max_ratio = 0.9;                  // |d| ≤ max_ratio: the follower keeps ≥ 10 % speed
-  double max_ratio_rate_per_s = 20.0;      // |dd/dt| limit
-  double filter_hz = 20.0;                 // low-pass of the compensated torques
+  double kp_m_s_per_nm = 0.02;   // speed difference per N m of side torque difference
+  double ki_m_s_per_nm_s = 0.8;  // speed difference per N m s
+  double margin_nm = 0.05;       // deadband on |e| (calibrated: torque noise floor)
+  double max_slowdown = 1.15;    // follower ≥ (1 − this) · lead: may unwind backwards
+  double max_rate_m_s2 = 0.5;    // |du/dt| limit (the drivetrain's acceleration limit)
+  double filter_hz = 20.0;       // low-pass of the compensated torques
   double rotor_inertia_wheel_kg_m2 = 0.0;  // J_m · N² seen at the wheel (from robot file)
   double wheel_radius_m = 0.03;
   double min_speed_m_s = 1e-4;     // below this |v_plan| the controller rests (no direction)
@@ -61,11 +69,11 @@ struct Speeds {
 
 struct Status {
   bool active = false;
-  int leader = 0;                 // 0 = front pair leads, 1 = rear pair leads
-  double torque_diff_nm = 0.0;    // mean over sides of compensated τ_front − τ_rear
-  double correction_m_s = 0.0;    // speed removed from the follower (mean over sides, ≤ 0)
-  std::array<double, 2> ratio{};  // d per side (left, right)
-  std::string reason;             // why inactive: "", "stale", "non-finite", "resting"
+  int leader = 0;               // 0 = front pair leads, 1 = rear pair leads
+  double torque_diff_nm = 0.0;  // mean over sides of compensated τ_front − τ_rear
+  double correction_m_s = 0.0;  // speed added to the corrected wheels (mean over sides)
+  std::array<double, 2> correction_side_m_s{};  // u per side (left, right), + = front slowed
+  std::string reason;  // why inactive: "", "stale", "non-finite", "resting"
 };
 
 class FeedbackController {
@@ -83,6 +91,7 @@ class FeedbackController {
  private:
   Speeds StepThesis(const Speeds& in, Status* status) const;
   Speeds StepDefault(const Speeds& in, double dt_s, Status* status);
+  double CorrectSide(int side, double e_nm, double lead_m_s, double diff_m_s, double dt_s);
   void FilterTorques(const WheelState& state);
 
   Config config_;
@@ -91,8 +100,8 @@ class FeedbackController {
   std::array<double, 4> filtered_torque_nm_{};
   std::array<double, 4> previous_speed_m_s_{};
   int64_t previous_state_utime_ = -1;
-  std::array<double, 2> integral_{};  // per side, ratio units
-  std::array<double, 2> ratio_{};     // per side, after rate limit
+  std::array<double, 2> integral_{};    // per side [m/s]
+  std::array<double, 2> correction_{};  // u per side after the rate limit [m/s]
   int64_t previous_step_utime_ = -1;
 };
 

@@ -79,13 +79,13 @@ TEST(FeedbackDefault, DrivingBackwardsTheTorqueInTheDirectionOfTravelDecides) {
   // Backwards, the front pair doing more (negative) work is too fast: slow the front.
   FeedbackController fb(TestConfig());
   Status st;
-  const Speeds out = Hold(&fb, {-1.5, -1.5, -0.5, -0.5}, -0.01, 50, &st);
+  const Speeds out = Hold(&fb, {-0.7, -0.7, -0.5, -0.5}, -0.01, 10, &st);
   EXPECT_GT(out.speed_m_s[0], -0.01);  // smaller magnitude
   EXPECT_LT(out.speed_m_s[0], 0.0);    // same direction
   EXPECT_DOUBLE_EQ(out.speed_m_s[2], -0.01);
 }
 
-TEST(FeedbackDefault, NoSpeedExceedsThePlanAndTheFollowerKeepsItsDirection) {
+TEST(FeedbackDefault, NoSpeedExceedsThePlanAndTheFollowerBacksOffAtMostItsBound) {
   Config c = TestConfig();
   FeedbackController fb(c);
   std::mt19937 rng(7);
@@ -97,10 +97,39 @@ TEST(FeedbackDefault, NoSpeedExceedsThePlanAndTheFollowerKeepsItsDirection) {
     const Speeds out = fb.Step(Plan(k, v), &st);
     for (double s : out.speed_m_s) {
       ASSERT_LE(std::abs(s), std::abs(v) + 1e-15);
-      ASSERT_GE(s * v, 0.0);
-      ASSERT_GE(std::abs(s), (1.0 - c.max_ratio) * std::abs(v) - 1e-15);
+      // (1 − max_slowdown)·v: a follower may turn back at most 15 % of the lead speed.
+      ASSERT_GE(s * v, (1.0 - c.max_slowdown) * v * v - 1e-15);
     }
   }
+}
+
+TEST(FeedbackDefault, TheCorrectionIsASpeedDifferenceWhateverTheDriveSpeed) {
+  // The drivetrain spring turns a speed mismatch into torque at k/r whatever the drive
+  // speed, so the same torque difference asks for the same speed difference at 5 and
+  // at 20 mm/s (a ratio law would ask for 4x more at 20 mm/s).
+  Status slow_st, fast_st;
+  FeedbackController slow(TestConfig()), fast(TestConfig());
+  const Speeds a = Hold(&slow, {0.6, 0.6, 0.4, 0.4}, 0.005, 3, &slow_st);
+  const Speeds b = Hold(&fast, {0.6, 0.6, 0.4, 0.4}, 0.020, 3, &fast_st);
+  EXPECT_GT(0.005 - a.speed_m_s[0], 1e-5);
+  EXPECT_NEAR(0.005 - a.speed_m_s[0], 0.020 - b.speed_m_s[0], 1e-12);
+}
+
+TEST(FeedbackDefault, AFeedforwardRatioPassesUnchangedWhenThePairsDoNotFight) {
+  // On top of feedforward the input already holds q_m (rear follows at 0.375): with no
+  // fight there is nothing to trim, and the feedforward's leader stays the leader.
+  FeedbackController fb(TestConfig());
+  Status st;
+  Speeds out;
+  for (int64_t k = 0; k < 100; ++k) {
+    fb.OnWheelState(State(k, {0.5, 0.5, 0.5, 0.5}));
+    Speeds in = Plan(k, 0.01);
+    in.speed_m_s[2] = in.speed_m_s[3] = 0.00375;
+    out = fb.Step(in, &st);
+  }
+  EXPECT_DOUBLE_EQ(out.speed_m_s[0], 0.01);
+  EXPECT_DOUBLE_EQ(out.speed_m_s[3], 0.00375);
+  EXPECT_EQ(st.leader, 0);
 }
 
 TEST(FeedbackDefault, StaleOrNonFiniteWheelStatePassesThePlanThrough) {

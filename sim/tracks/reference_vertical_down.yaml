@@ -1,0 +1,14 @@
+# The thesis reference track (reference.yaml: concave 135°, convex 270° apex, concave 135°)
+# on the vertical test ground, driving down the wall (DESIGN.md §6: the test ground rotates;
+# gravity along the main plate with the direction of travel). Everything else as reference.yaml.
+spec: triangle
+slope_deg: -90.0          # vertical test ground, driving down
+# Front centre starts 150 mm before the first kink: 80 mm to settle, then the 50 mm
+# baseline and the 20 mm margin of the first edge window (DESIGN.md §8).
+start_s_m: -0.150
+end_s_m: 0.520          # rear centre 100 mm past the last kink (at s = 0.417 m)
+drive_speed_m_s: 0.010  # the thesis' test speed class
+obstacles:
+  - {kind: concave, gamma_deg: 135, edge: 0, announce_distance_m: 0.10}
+  - {kind: convex, gamma_deg: 270, edge: 1, announce_distance_m: 0.10}
+  - {kind: concave, gamma_deg: 135, edge: 2, announce_distance_m: 0.10}

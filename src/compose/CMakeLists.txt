@@ -1,0 +1,5 @@
+# In-process composition of the stage libraries with the simulator (README.md).
+occ_library(occ_compose SOURCES composition.cc
+            DEPS occ_planar_control_lib occ_feedforward_lib occ_feedback_lib occ_drivetrain_lib
+                 occ_sim_node occ_sim_physics occ_common)
+occ_executable(occ_compose_run SOURCES compose_run.cc DEPS occ_compose CLI11::CLI11)

@@ -1,0 +1,211 @@
+#include "compose/composition.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config.h"
+#include "drivetrain/drivetrain_lcm.h"
+#include "feedback/feedback_config.h"
+#include "feedback/feedback_lcm.h"
+#include "feedforward/feedforward_config.h"
+#include "feedforward/feedforward_lcm.h"
+#include "occ/obstacle_t.hpp"
+#include "occ/teleop_t.hpp"
+#include "planar_control/planar_lcm.h"
+#include "sim/node/sim_lcm.h"
+
+namespace occ::compose {
+
+ComposeConfig LoadComposeConfig(const std::string& repo_root, const std::string& track_file,
+                                const Stages& stages) {
+  ComposeConfig c;
+  const std::string dir = repo_root + "/config/";
+  c.robot = LoadRobotConfig(dir + "robot.yaml");
+  c.sim_robot = c.robot;
+  c.track = sim::LoadTrack(track_file);
+  c.planar = planar::LoadPlanarConfig(dir + "planar_control.yaml", c.robot);
+  c.feedforward = ff::LoadConfig(dir + "feedforward.yaml", c.robot);
+  c.feedforward.mode = stages.ff_mode;
+  c.feedback = feedback::LoadConfig(dir + "feedback.yaml", c.robot);
+  c.feedback.mode = stages.fb_mode;
+  c.drivetrain = drivetrain::LoadDrivetrainConfig(dir + "drivetrain.yaml");
+  c.drivetrain_model = drivetrain::ModelFromRobot(c.robot);
+  c.stages = stages;
+  c.speed_m_s = c.track.drive_speed_m_s;
+  return c;
+}
+
+struct Composition::Impl {
+  explicit Impl(const ComposeConfig& c)
+      : config(c),
+        sim(c.sim_robot, c.track, c.sim),
+        drivetrain(c.drivetrain, c.drivetrain_model),
+        planar(c.planar),
+        feedforward(c.feedforward),
+        feedback(c.feedback) {
+    edges = sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m);
+    announced.assign(c.track.obstacles.size(), false);
+  }
+
+  void Announce(const sim::Truth& truth, int64_t utime);
+  const TickRecord& Step();
+
+  ComposeConfig config;
+  sim::Simulator sim;
+  drivetrain::DrivetrainManager drivetrain;
+  planar::PlanarController planar;
+  ff::FeedforwardController feedforward;
+  feedback::FeedbackController feedback;
+  std::vector<sim::EdgeSpan> edges;
+  std::vector<bool> announced;
+  int64_t obstacle_seq = 0;
+  int64_t rejected_announcements = 0;
+  int64_t last_plan_utime = -1;  // feedforward node: dt from plan utimes
+  int64_t last_tick_utime = -1;  // planar node: dt from tick utimes
+  TickRecord record;
+};
+
+// As the simulator node announces the track's obstacles (sim/node/sim_node.cc), with the
+// configured error on the announced angle.
+void Composition::Impl::Announce(const sim::Truth& truth, int64_t utime) {
+  const auto& obstacles = sim.track().obstacles;
+  for (size_t k = 0; k < obstacles.size(); ++k) {
+    const sim::ObstacleAnnouncement& o = obstacles[k];
+    if (announced[k] || o.edge >= static_cast<int>(edges.size())) continue;
+    const double distance = edges[o.edge].begin_s_m - truth.s_front_m;
+    if (distance > o.announce_distance_m) continue;
+    occ::obstacle_t m;
+    m.utime = utime;
+    m.seq = obstacle_seq++;
+    m.source = "track:" + sim.track().source_file;
+    m.kind = o.kind;
+    m.gamma_deg = o.gamma_deg + config.announced_angle_error_deg;
+    m.size_m = o.size_m;
+    m.spec = o.kind == "spec" ? o.spec : sim.track().spec;
+    m.distance_m = std::max(0.0, distance);
+    m.direction = 1;
+    announced[k] = true;
+    if (config.stages.feedforward && !feedforward.Announce(ff::FromLcm(m)).empty()) {
+      ++rejected_announcements;
+    }
+  }
+}
+
+const TickRecord& Composition::Impl::Step() {
+  TickRecord& r = record;
+  const sim::SensorReadings& readings = sim.sensors();
+  r.truth = sim.truth();
+  r.motor_state = sim::ToLcm(readings);
+  const int64_t seq = r.motor_state.seq, utime = r.motor_state.utime;
+  if (config.announce_obstacles) Announce(r.truth, utime);
+
+  // drivetrain node: OCC_MOTOR_STATE -> OCC_WHEEL_STATE (and a hold command if stale)
+  const drivetrain::TickResult tick = drivetrain.OnMotorState(drivetrain::FromLcm(r.motor_state));
+  r.wheel_state = drivetrain::ToLcm(tick.wheel);
+
+  // teleop (mission on the tick clock) and planar control: a command stamped with this tick
+  occ::teleop_t teleop{};
+  teleop.utime = utime;
+  teleop.linear_speed_m_s = config.speed_m_s;
+  teleop.deadman = true;
+  teleop.source = "mission";
+  planar.SetCommand(planar::FromLcm(teleop), utime);
+  const double planar_dt = last_tick_utime < 0 ? 0.0 : 1e-6 * (utime - last_tick_utime);
+  last_tick_utime = utime;
+  r.plan = planar::ToLcm(planar.Step(utime, planar_dt), seq, utime);
+
+  occ::wheel_speeds_t setpoint = r.plan;
+  if (config.stages.feedforward) {
+    const double dt_s =
+        last_plan_utime < 0 || utime <= last_plan_utime ? 0.0 : 1e-6 * (utime - last_plan_utime);
+    last_plan_utime = utime;
+    const ff::WheelState state = ff::FromLcm(r.wheel_state);
+    const ff::Output out = feedforward.Step(ff::FromLcm(r.plan), &state, dt_s);
+    r.ff = ff::ToLcm(out.speeds, seq, utime);
+    r.ff_status = ff::ToLcm(out.status, seq, utime);
+    setpoint = r.ff;
+  }
+  if (config.stages.feedback) {
+    feedback.OnWheelState(feedback::FromLcm(r.wheel_state));
+    feedback::Status status;
+    const feedback::Speeds in = feedback::FromLcm(setpoint);
+    r.fb = feedback::ToLcm(feedback.Step(in, &status));
+    r.fb_status = feedback::ToLcm(status, in, config.feedback.mode);
+    setpoint = r.fb;
+  }
+
+  // drivetrain node: set-point -> OCC_MOTOR_CMD. In lockstep the simulator steps on the
+  // first command that answers the tick: a hold command, if the manager issued one.
+  const drivetrain::SetpointResult cmd = drivetrain.OnSetpoint(drivetrain::FromLcm(setpoint));
+  if (tick.hold_command) {
+    r.motor_cmd = drivetrain::ToLcm(*tick.hold_command);
+  } else if (cmd.command) {
+    r.motor_cmd = drivetrain::ToLcm(*cmd.command);
+  }  // else: the simulator times out and keeps the previous command
+  std::array<double, kNumWheels> target{};
+  for (int i = 0; i < kNumWheels; ++i) target[i] = r.motor_cmd.velocity_rad_s[i];
+  sim.Step(target, r.motor_cmd.enable);
+  return r;
+}
+
+Composition::Composition(const ComposeConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Composition::~Composition() = default;
+const TickRecord& Composition::Step() { return impl_->Step(); }
+bool Composition::finished() const { return impl_->sim.finished(); }
+const sim::Simulator& Composition::simulator() const { return impl_->sim; }
+const ComposeConfig& Composition::config() const { return impl_->config; }
+int64_t Composition::rejected_announcements() const { return impl_->rejected_announcements; }
+
+RunResult Run(Composition* composition, double max_time_s, bool keep_ticks) {
+  RunResult out;
+  const sim::Simulator& sim = composition->simulator();
+  const RobotConfig& robot = sim.robot();
+  const std::array<double, kNumWheels> start = sim.sensors().position_rad;
+  const sim::Truth start_truth = sim.truth();
+  double best_s = start_truth.s_front_m, best_time = sim.time_s();
+  const double t0 = sim.time_s();
+  while (sim.time_s() - t0 < max_time_s) {
+    const TickRecord& tick = composition->Step();
+    sim::MeasureSample m;
+    m.time_s = tick.motor_state.utime * 1e-6;
+    for (int i = 0; i < kNumWheels; ++i) m.wheel_torque_nm[i] = tick.wheel_state.torque_nm[i];
+    m.s_lead_m = tick.truth.s_front_m;
+    m.s_trail_m = tick.truth.s_rear_m;
+    out.samples.push_back(m);
+    if (keep_ticks) out.ticks.push_back(tick);
+    if (m.s_lead_m > best_s + 1e-4) {
+      best_s = m.s_lead_m;
+      best_time = m.time_s;
+    } else if (m.time_s - best_time > 5.0) {
+      out.stalled = true;
+      break;
+    }
+    if (composition->finished()) {
+      out.finished = true;
+      break;
+    }
+  }
+  out.sim_s = sim.time_s() - t0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    out.motor_travel_rad[i] = robot.motor_sign[i] * (sim.sensors().position_rad[i] - start[i]);
+  }
+  const sim::Truth end = sim.truth();
+  out.real_distance_m =
+      0.5 * (end.s_front_m - start_truth.s_front_m) + 0.5 * (end.s_rear_m - start_truth.s_rear_m);
+  out.slip = sim::Slip(out.motor_travel_rad, robot.gear_ratio, robot.geometry.wheel_radius_m,
+                       out.real_distance_m);
+  for (const sim::EdgeSpan& span : sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m)) {
+    EdgeResult e;
+    e.feature = {span.begin_s_m, span.end_s_m};
+    e.measures = sim::MeasureEdge(out.samples, e.feature);
+    out.edges.push_back(e);
+  }
+  return out;
+}
+
+RunResult Run(const ComposeConfig& config, double max_time_s, bool keep_ticks) {
+  Composition composition(config);
+  return Run(&composition, max_time_s, keep_ticks);
+}
+
+}  // namespace occ::compose
