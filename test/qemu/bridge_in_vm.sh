@@ -12,7 +12,8 @@ ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev
   { echo "lo multicast setup failed"; exit 2; }
 cd "$repo" || exit 2
 # Real-time priorities as on the robot: bridge above the drives above the cascade.
-rt() { prio=$1; shift; if chrt -f "$prio" true 2>/dev/null; then chrt -f "$prio" "$@"; else "$@"; fi; }
+# rt replaces its (sub)shell, so that $! of "rt ... &" is the program's own pid.
+rt() { prio=$1; shift; if chrt -f "$prio" true 2>/dev/null; then exec chrt -f "$prio" "$@"; fi; exec "$@"; }
 # Exit: the first failure's code; 77 (skip) only if every plant skipped.
 final=77
 for plant in $plants; do
@@ -26,8 +27,8 @@ for rate in $rates; do
   rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" \
     >/tmp/bridge.log 2>&1 &
   bridge=$!
-  rt 30 "$probe" --fifo /tmp/emu.ctl --events /tmp/emu.log --bridge-pid "$bridge" \
-    --bridge-log /tmp/bridge.log --plant "$plant" --rate-hz "$rate"
+  (rt 30 "$probe" --fifo /tmp/emu.ctl --events /tmp/emu.log --bridge-pid "$bridge" \
+    --bridge-log /tmp/bridge.log --plant "$plant" --rate-hz "$rate")
   rc=$?
   kill "$emu" "$bridge" 2>/dev/null
   wait 2>/dev/null

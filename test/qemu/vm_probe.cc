@@ -65,7 +65,8 @@ int64_t FirstEvent(const std::vector<Event>& ev, int drive, const std::string& w
 class Probe {
  public:
   Probe(const std::string& url, std::string fifo) : lcm_(url), fifo_(std::move(fifo)) {
-    occ::Subscribe<occ::motor_state_t>(lcm_, occ::channel::kMotorState, 1000,
+    // Queue 1, like the drivetrain: answer the newest tick, never a backlog.
+    occ::Subscribe<occ::motor_state_t>(lcm_, occ::channel::kMotorState, occ::kControlQueue,
                                        [this](const occ::motor_state_t& m) { OnState(m); });
     occ::Subscribe<occ::can_status_t>(lcm_, occ::channel::kCanStatus, 10,
                                       [this](const occ::can_status_t& m) { can_ = m; });
@@ -153,6 +154,10 @@ void Check(const std::string& name, bool ok, const std::string& detail) {
   std::fflush(stdout);
   if (!ok) ++failures;
 }
+// A check whose bound is a time; named apart in the output.
+void Timing(const std::string& name, bool ok, const std::string& detail) {
+  Check(name, ok, detail);
+}
 
 std::string Fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
   char buf[256];
@@ -195,17 +200,20 @@ int main(int argc, char** argv) {
   Check("boot.all_operation_enabled", t >= 0, Fmt("%.0f ms after the probe started", t));
   if (t < 0) return 1 + failures;
 
-  // The VM must hold the cycle for timing checks to mean anything: under TCG on a
-  // loaded host it may not. Then the test reports SKIP with the measured numbers.
+  // The VM must hold the cycle for the checks to mean anything: under TCG on a loaded
+  // host it may not. Ticks executed come from seq (the bridge runs one tick per timer
+  // wake-up, however late); intervals from utime of consecutive seqs.
   {
     std::vector<int64_t> dt;
     int stale = 0;
-    int64_t prev = p.state().utime;
+    const int64_t seq0 = p.state().seq;
+    int64_t prev_seq = seq0, prev_utime = p.state().utime;
     p.RunUntil(
         [&] {
-          if (p.state().utime != prev) {
-            dt.push_back(p.state().utime - prev);
-            prev = p.state().utime;
+          if (p.state().seq != prev_seq) {
+            if (p.state().seq == prev_seq + 1) dt.push_back(p.state().utime - prev_utime);
+            prev_seq = p.state().seq;
+            prev_utime = p.state().utime;
             if (p.Bit(0, ms::kCommandStale)) ++stale;
           }
           return false;
@@ -214,15 +222,16 @@ int main(int argc, char** argv) {
     std::sort(dt.begin(), dt.end());
     const double p99 = dt.empty() ? 1e9 : dt[dt.size() * 99 / 100] / 1000.0;
     const double expected = 500.0 / tick_ms;
+    const int64_t ticks = prev_seq - seq0;
     std::printf(
-        "probe: VM cycle check: %zu ticks in 500 ms (expected %.0f), interval p50 %.2f ms "
+        "probe: VM cycle check: %lld ticks in 500 ms (expected %.0f), interval p50 %.2f ms "
         "p99 %.2f ms, %d ticks with a stale command\n",
-        dt.size(), expected, dt.empty() ? 0.0 : dt[dt.size() / 2] / 1000.0, p99, stale);
-    if (dt.size() < 0.8 * expected || p99 > 3 * tick_ms || stale > 0) {
-      std::printf(
-          "SKIP: this VM cannot hold the %.0f Hz cycle (TCG on a loaded host): timing "
-          "checks would measure the host, not the bridge\n",
-          rate_hz);
+        static_cast<long long>(ticks), expected, dt.empty() ? 0.0 : dt[dt.size() / 2] / 1000.0, p99,
+        stale);
+    if (ticks < 0.8 * expected || p99 > 3 * tick_ms || stale > 0) {
+      // Behaviour checks are windows in time too: with the cascade this late they would
+      // judge the host. Nothing is asserted; the numbers above say why.
+      std::printf("SKIP: this VM cannot hold the %.0f Hz cycle (TCG on a loaded host)\n", rate_hz);
       return 77;
     }
   }
@@ -230,13 +239,13 @@ int main(int argc, char** argv) {
   // 2. Measured speeds follow the commands.
   p.Wait(300);
   double e = p.WorstRelativeError(200, {0, 1, 2, 3});
-  Check("follow.command_a", e <= follow_tol,
-        Fmt("worst |v-cmd|/|cmd| = %.4f over 200 ms (bound %.2f)", e, follow_tol));
+  Timing("follow.command_a", e <= follow_tol,
+         Fmt("worst |v-cmd|/|cmd| = %.4f over 200 ms (bound %.2f)", e, follow_tol));
   p.set_command(b);
   p.Wait(300);
   e = p.WorstRelativeError(200, {0, 1, 2, 3});
-  Check("follow.command_b", e <= follow_tol,
-        Fmt("worst |v-cmd|/|cmd| = %.4f over 200 ms (bound %.2f)", e, follow_tol));
+  Timing("follow.command_b", e <= follow_tol,
+         Fmt("worst |v-cmd|/|cmd| = %.4f over 200 ms (bound %.2f)", e, follow_tol));
 
   // 3. A drive whose heartbeat stops is reported; the others hold.
   int64_t t0 = occ::MonotonicUs();
@@ -248,15 +257,17 @@ int main(int argc, char** argv) {
       FirstEvent(ReadEvents(events_file), 2, "control drop-heartbeat 2", t0 - 1000);
   t = t >= 0 && drop_us > 0 ? (p.state().utime - drop_us) / 1000.0 : -1.0;
   const double lost_hi = hb_timeout_ms + tick_ms, lost_lo = hb_timeout_ms - hb_period_ms;
-  Check("heartbeat.loss_reported", t >= lost_lo && t <= lost_hi,
-        Fmt("drive 2 reported lost by the tick %.1f ms after its heartbeat stopped (bounds "
-            "%.0f..%.0f: timeout - period .. timeout + tick)",
-            t, lost_lo, lost_hi));
+  Check("heartbeat.loss_reported", t >= 0, "drive 2 has kHeartbeatLost");
+  Timing("heartbeat.loss_timing", t >= lost_lo && t <= lost_hi,
+         Fmt("drive 2 reported lost by the tick %.1f ms after its heartbeat stopped (bounds "
+             "%.0f..%.0f: timeout - period .. timeout + tick)",
+             t, lost_lo, lost_hi));
   e = p.WorstRelativeError(300, {0, 1, 3});
   bool others = ms::Usable(p.state().status[0]) && ms::Usable(p.state().status[1]) &&
                 ms::Usable(p.state().status[3]);
-  Check("heartbeat.others_hold", others && e <= follow_tol,
-        Fmt("drives 0,1,3 usable=%.0f, worst error %.4f over 300 ms", others, e));
+  Check("heartbeat.others_hold", others, "drives 0,1,3 stay usable (operation enabled)");
+  Timing("heartbeat.others_follow", e <= follow_tol,
+         Fmt("drives 0,1,3 worst error %.4f over 300 ms (bound %.2f)", e, follow_tol));
   Check("heartbeat.can_status_reports", !p.can().heartbeat_ok[2] && p.can().heartbeat_ok[0],
         std::string("heartbeat_ok = ") + (p.can().heartbeat_ok[0] ? "1" : "0") +
             (p.can().heartbeat_ok[1] ? "1" : "0") + (p.can().heartbeat_ok[2] ? "1" : "0") +
@@ -288,8 +299,9 @@ int main(int argc, char** argv) {
   const int64_t silent_us =
       FirstEvent(ReadEvents(events_file), -1, "control silent 300", t0 - 1000);
   t = t >= 0 && silent_us > 0 ? (p.state().utime - silent_us) / 1000.0 : -1.0;
-  Check(
-      "silent.all_lost_reported", t >= lost_lo && t <= lost_hi,
+  Check("silent.all_lost_reported", t >= 0, "all four have kHeartbeatLost");
+  Timing(
+      "silent.all_lost_timing", t >= lost_lo && t <= lost_hi,
       Fmt("all four reported lost by the tick %.1f ms after the silence began (bounds %.0f..%.0f)",
           t, lost_lo, lost_hi));
   p.RunUntil([&] { return occ::MonotonicUs() >= t0 + 300000; }, 1000);
@@ -297,7 +309,7 @@ int main(int argc, char** argv) {
   Check("silent.recovered", t >= 0, Fmt("all four operation enabled %.0f ms after the silence", t));
   p.Wait(300);
   e = p.WorstRelativeError(200, {0, 1, 2, 3});
-  Check("silent.follow_after_recovery", e <= follow_tol, Fmt("worst error %.4f", e));
+  Timing("silent.follow_after_recovery", e <= follow_tol, Fmt("worst error %.4f", e));
 
   // 6. Command watchdog: target 0 within 20 ms plus one tick of the last command.
   p.set_publishing(false);
@@ -338,21 +350,23 @@ int main(int argc, char** argv) {
     worst_drive_after_trip = std::max(worst_drive_after_trip, (tz - trip_us) / 1000.0);
   }
   const double reaction = (trip_us - recv_us) / 1000.0;
-  Check("watchdog.bridge_reaction", recv_us > 0 && reaction > watchdog_ms && reaction <= wd_hi,
-        Fmt("bridge: target 0 from the tick %.2f ms after the last command arrived (bounds "
-            "%.0f..%.0f)",
-            reaction, watchdog_ms, wd_hi));
-  Check("watchdog.drives_target_zero",
-        all_zero && worst_drive_after_trip >= 0 && worst_drive_after_trip <= tick_ms,
-        Fmt("drives applied target 0 at most %.2f ms after that tick (bound: one tick %.0f); "
-            "end to end from the probe's last publish %.2f ms",
-            worst_drive_after_trip, tick_ms, worst_wd));
+  Timing("watchdog.bridge_reaction", recv_us > 0 && reaction > watchdog_ms && reaction <= wd_hi,
+         Fmt("bridge: target 0 from the tick %.2f ms after the last command arrived (bounds "
+             "%.0f..%.0f)",
+             reaction, watchdog_ms, wd_hi));
+  Check("watchdog.drives_target_zero", all_zero, "every drive applied target 0");
+  Timing("watchdog.drives_timing",
+         all_zero && worst_drive_after_trip >= 0 && worst_drive_after_trip <= tick_ms,
+         Fmt("drives applied target 0 at most %.2f ms after that tick (bound: one tick %.0f); "
+             "end to end from the probe's last publish %.2f ms",
+             worst_drive_after_trip, tick_ms, worst_wd));
   Check("watchdog.status_stale", stale, "kCommandStale set while no commands arrive");
   p.set_publishing(true);
   t = p.RunUntil([&] { return p.AllUsable() && !p.Bit(0, ms::kCommandStale); }, 1000);
   p.Wait(300);
   e = p.WorstRelativeError(100, {0, 1, 2, 3});
-  Check("watchdog.resume", t >= 0 && e <= follow_tol, Fmt("following again, worst error %.4f", e));
+  Check("watchdog.resume", t >= 0, "all four usable again when commands return");
+  Timing("watchdog.resume_follow", e <= follow_tol, Fmt("following again, worst error %.4f", e));
 
   // 7. Killing the bridge stops the drives within 100 ms (drive-side heartbeat consumer).
   const int64_t t_kill = occ::MonotonicUs();
@@ -367,9 +381,10 @@ int main(int argc, char** argv) {
     worst_stop = std::max(worst_stop, (ts - t_kill) / 1000.0);
     if (FirstEvent(ev, i, "state fault", t_kill) < 0) all_fault = false;
   }
-  Check("bridge_killed.drives_stop", all_stopped && worst_stop <= 100.0,
-        Fmt("all four below 5 rad/s (5 %% of the speed) %.1f ms after SIGKILL (bound 100)",
-            worst_stop));
+  Check("bridge_killed.drives_stop", all_stopped, "all four motors stopped");
+  Timing("bridge_killed.stop_timing", all_stopped && worst_stop <= 100.0,
+         Fmt("all four below 5 rad/s (5 %% of the speed) %.1f ms after SIGKILL (bound 100)",
+             worst_stop));
   Check("bridge_killed.drives_fault", all_fault, "each drive's heartbeat consumer raised a fault");
   std::vector<int64_t> lat = p.latency_us_;
   std::sort(lat.begin(), lat.end());
