@@ -73,23 +73,23 @@ def first_difference(a, b):
 
 
 def compare(original, replayed):
-    """Returns (ticks compared, first difference or None)."""
+    """Returns (ticks compared, first difference or None). A message missing in the
+    replay is a difference too: with queues of one, a node that falls behind the
+    player drops ticks (replay slower with --speed)."""
     compared = 0
-    first = None
-    seqs = sorted(original["OCC_MOTOR_CMD"])
-    for seq in seqs:
+    for seq in sorted(original["OCC_MOTOR_CMD"]):
         for channel in OUTPUTS:
             a = original[channel].get(seq)
             if a is None:
                 continue
             b = replayed[channel].get(seq)
-            diff = "missing in the replay" if b is None else first_difference(a, b)
-            if diff and first is None:
-                first = (seq, channel, diff)
+            if b is None:
+                return compared, (seq, channel, "missing in the replay (dropped: try a lower --speed)")
+            diff = first_difference(a, b)
+            if diff:
+                return compared, (seq, channel, diff)
         compared += 1
-        if first:
-            break
-    return compared, first
+    return compared, None
 
 
 def main():

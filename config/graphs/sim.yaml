@@ -11,6 +11,7 @@ vars:
   MISSION: config/missions/reference_track.yaml
   SEED: "1"
   RATE_HZ: "500"
+  DURATION_S: "0"  # simulated seconds; 0 = until the rear wheel passes the track's end
   FF_ENABLED: "true"
   FF_MODE: exact
   FB_ENABLED: "true"
@@ -36,7 +37,7 @@ nodes:
     command: occ_teleop --source mission --mission ${REPO}/${MISSION}
     host: base
   - name: sim
-    command: occ_sim --track ${REPO}/${TRACK} --robot ${REPO}/config/robot.yaml --mode lockstep --rate-hz ${RATE_HZ} --seed ${SEED}
+    command: occ_sim --track ${REPO}/${TRACK} --robot ${REPO}/config/robot.yaml --mode lockstep --rate-hz ${RATE_HZ} --seed ${SEED} --duration-s ${DURATION_S}
     host: robot
     simulator: true
     ends_graph: true

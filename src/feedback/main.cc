@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/tick_buffer.h"
 #include "feedback/feedback_config.h"
 #include "feedback/feedback_lcm.h"
 
@@ -50,22 +51,26 @@ int main(int argc, char** argv) {
   occ::HealthCounters health;
   occ::Throttle reject_log, stale_log;
 
-  occ::Subscribe<occ::wheel_state_t>(
-      lcm, occ::channel::kWheelState, occ::kControlQueue, [&](const occ::wheel_state_t& m) {
-        ++health.received;
-        if (!controller.OnWheelState(occ::feedback::FromLcm(m))) {
-          ++health.rejected;
-          int64_t n = 0;
-          if (reject_log.Allow(&n)) {
-            spdlog::warn("rejected wheel state seq {}: non-finite torque or speed ({} more)", m.seq,
-                         n);
-          }
-        }
-      });
+  // Wheel states wait here until the set-points of their tick arrive (tick_buffer.h).
+  occ::TickBuffer<occ::wheel_state_t> states;
+  occ::Subscribe<occ::wheel_state_t>(lcm, occ::channel::kWheelState, occ::kControlQueue,
+                                     [&](const occ::wheel_state_t& m) {
+                                       ++health.received;
+                                       if (!states.Push(m.seq, m)) ++health.dropped;
+                                     });
+  const auto feed = [&](const occ::wheel_state_t& m) {
+    if (controller.OnWheelState(occ::feedback::FromLcm(m))) return;
+    ++health.rejected;
+    int64_t n = 0;
+    if (reject_log.Allow(&n)) {
+      spdlog::warn("rejected wheel state seq {}: non-finite torque or speed ({} more)", m.seq, n);
+    }
+  };
   occ::Subscribe<occ::wheel_speeds_t>(
       lcm, input, occ::kControlQueue, [&](const occ::wheel_speeds_t& m) {
         const int64_t t0 = occ::MonotonicUs();
         ++health.received;
+        states.TakeUpTo(m.seq, feed);
         occ::feedback::Status status;
         const occ::feedback::Speeds in = occ::feedback::FromLcm(m);
         const occ::wheel_speeds_t out = occ::feedback::ToLcm(controller.Step(in, &status));

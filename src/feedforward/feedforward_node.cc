@@ -29,12 +29,19 @@ void FeedforwardNode::Warn(Throttle& throttle, const std::string& text) {
 
 void FeedforwardNode::OnWheelState(const occ::wheel_state_t& msg) {
   ++counters_.received;
-  state_ = FromLcm(msg);
-  state_utime_ = msg.utime;
+  if (!states_.Push(msg.seq, msg)) ++counters_.dropped;
 }
 
 void FeedforwardNode::OnObstacle(const occ::obstacle_t& msg) {
   ++counters_.received;
+  if (!obstacles_.Push(msg.utime, msg)) {
+    ++counters_.rejected;
+    Warn(obstacle_log_, "rejected obstacle #" + std::to_string(msg.seq) +
+                            ": not newer than the previous announcement");
+  }
+}
+
+void FeedforwardNode::Announce(const occ::obstacle_t& msg) {
   const Obstacle o = FromLcm(msg);
   const std::string reason = controller_.Announce(o);
   if (!reason.empty()) {
@@ -54,6 +61,11 @@ void FeedforwardNode::OnPlan(const occ::wheel_speeds_t& msg) {
                           ? 0.0
                           : 1e-6 * (msg.utime - last_plan_utime_);
   last_plan_utime_ = msg.utime;
+  states_.TakeUpTo(msg.seq, [this](const occ::wheel_state_t& m) {
+    state_ = FromLcm(m);
+    state_utime_ = m.utime;
+  });
+  obstacles_.TakeUpTo(msg.utime, [this](const occ::obstacle_t& m) { Announce(m); });
   const WheelState* state = nullptr;
   const double stale_us = 1e6 * controller_.config().stale_timeout_s;
   if (state_ && static_cast<double>(msg.utime - state_utime_) <= stale_us) {

@@ -1,6 +1,9 @@
 // Wiring of feedforward to LCM: the plan (--input), OCC_WHEEL_STATE and OCC_OBSTACLE in;
 // set-points (--output) and OCC_FF_STATUS out, one each when a plan arrives, carrying
 // the plan's seq/utime. dt comes from plan utimes; handlers never throw (STYLE.md 6).
+// A plan is combined with the wheel state of its own tick and with the announcements
+// made up to its tick (common/tick_buffer.h), never with whatever arrived last, so the
+// node's output does not depend on arrival timing (replays are identical).
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -8,6 +11,7 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/tick_buffer.h"
 #include "feedforward/feedforward_controller.h"
 #include "occ/obstacle_t.hpp"
 #include "occ/wheel_speeds_t.hpp"
@@ -29,12 +33,15 @@ class FeedforwardNode {
   void OnPlan(const occ::wheel_speeds_t& msg);
   void OnWheelState(const occ::wheel_state_t& msg);
   void OnObstacle(const occ::obstacle_t& msg);
+  void Announce(const occ::obstacle_t& msg);
   void Warn(Throttle& throttle, const std::string& text);
 
   lcm::LCM& lcm_;
   FeedforwardController controller_;
   std::string output_channel_;
   HealthCounters counters_;
+  TickBuffer<occ::wheel_state_t> states_;     // by tick seq
+  TickBuffer<occ::obstacle_t> obstacles_{8};  // by tick utime of the announcement
   std::optional<WheelState> state_;
   int64_t state_utime_ = -1;
   int64_t last_plan_utime_ = -1;
