@@ -20,6 +20,10 @@ pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | sed -n 's/^ *Depends: \(
 (cd "$cache" && apt-get download "$pkg" >"$cache/download.log" 2>&1) ||
   skip "apt-get download $pkg failed: $(tail -n1 "$cache/download.log")"
 rm -rf "$cache/root.tmp"
-dpkg-deb -x "$cache/$pkg"_*.deb "$cache/root.tmp"
+if ! dpkg-deb -x "$cache/$pkg"_*.deb "$cache/root.tmp"; then
+  rm -f "$cache/$pkg"_*.deb  # a truncated download: fetch it again next time
+  echo "dpkg-deb could not unpack $pkg" >&2
+  exit 1
+fi
 mv "$cache/root.tmp" "$cache/root"
 echo "$cache/root"
