@@ -95,8 +95,8 @@ TEST_F(NodeTest, AnnouncedConcaveEdgeSlowsTheRearPairAtTheKink) {
 
 TEST_F(NodeTest, BadAnnouncementIsCountedAndThePlanPassesThrough) {
   Announce("concave", 45, 0.1);
+  Tick(1, 0.0, 0.0, 0.01);  // announcements take effect with the plan of their tick
   EXPECT_EQ(node_->counters().rejected, 1);
-  Tick(1, 0.0, 0.0, 0.01);
   EXPECT_FALSE(status_.back().active);
   EXPECT_EQ(out_.back().speed_m_s[3], 0.01);
 }
