@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 #include <sys/timerfd.h>
 #include <unistd.h>
 
@@ -35,6 +36,7 @@ struct Flags {
   std::string control;
   double rate_hz = 1000.0;
   double timer_hz = 100.0;
+  bool lock_memory = false;
 };
 
 // Per-drive edges worth a line: 402 state, target zero/non-zero, motor stopped/moving.
@@ -194,7 +196,11 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", flags.rate_hz, "plant step rate")->capture_default_str();
   app.add_option("--timer-hz", flags.timer_hz, "wake-up rate without SYNC (heartbeats, events)")
       ->capture_default_str();
+  app.add_flag("--lock-memory", flags.lock_memory, "mlockall (real-time use; not under ASan)");
   CLI11_PARSE(app, argc, argv);
+  if (flags.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    spdlog::warn("mlockall failed: running with pageable memory");
+  }
   try {
     return occ::can_emulator::Run(flags);
   } catch (const std::exception& e) {

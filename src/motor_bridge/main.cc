@@ -6,6 +6,7 @@
 // The CAN cycle (timerfd at rate_hz) is the clock of the whole cascade.
 #include <poll.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 #include <sys/timerfd.h>
 #include <unistd.h>
 
@@ -31,6 +32,7 @@ struct Flags {
   double rate_hz = 0.0;
   bool allow_overload = false;
   bool bus_load_only = false;
+  bool lock_memory = false;
   std::string lcm_url;
 };
 
@@ -173,6 +175,8 @@ int main(int argc, char** argv) {
                "start even if the worst-case bus load exceeds max_bus_load_percent");
   app.add_flag("--bus-load", flags.bus_load_only, "print the bus-load figure and exit");
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
+  app.add_flag("--lock-memory", flags.lock_memory,
+               "mlockall: no page faults in the loop (real-time use; not under ASan)");
   CLI11_PARSE(app, argc, argv);
   try {
     MotorBridgeConfig config = LoadMotorBridgeConfig(flags.config);
@@ -196,6 +200,9 @@ int main(int argc, char** argv) {
     if (over)
       spdlog::warn("worst-case bus load {:.1f} % exceeds the limit: overridden",
                    load.worst_percent);
+    if (flags.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      spdlog::warn("mlockall failed: running with pageable memory");
+    }
     return Run(config, flags);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -21,10 +21,10 @@ rc=77
 for rate in $rates; do
   echo "=== CAN cycle $rate Hz, plant $plant ==="
   rm -f /tmp/emu.ctl && mkfifo /tmp/emu.ctl
-  rt 40 "$bin/occ_can_emulator" --interface vcan0 --control /tmp/emu.ctl --plant "$plant" \
+  rt 40 "$bin/occ_can_emulator" --interface vcan0 --control /tmp/emu.ctl --plant "$plant" --lock-memory \
     >/tmp/emu.log 2>&1 &
   emu=$!
-  rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" \
+  rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" --lock-memory \
     >/tmp/bridge.log 2>&1 &
   bridge=$!
   (rt 30 "$probe" --fifo /tmp/emu.ctl --events /tmp/emu.log --bridge-pid "$bridge" \

@@ -6,6 +6,7 @@
 // number of failed checks.
 #include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -64,7 +65,7 @@ int64_t FirstEvent(const std::vector<Event>& ev, int drive, const std::string& w
 
 class Probe {
  public:
-  Probe(const std::string& url, std::string fifo) : lcm_(url), fifo_(std::move(fifo)) {
+  Probe(const std::string& url, const std::string& fifo) : lcm_(url), control_(fifo) {
     // Queue 1, like the drivetrain: answer the newest tick, never a backlog.
     occ::Subscribe<occ::motor_state_t>(lcm_, occ::channel::kMotorState, occ::kControlQueue,
                                        [this](const occ::motor_state_t& m) { OnState(m); });
@@ -88,8 +89,8 @@ class Probe {
     RunUntil([] { return false; }, ms);
   }
   void Control(const std::string& line) {
-    std::ofstream f(fifo_);
-    f << line << "\n";
+    control_ << line << "\n";
+    control_.flush();
   }
   void set_command(const Speeds& s) { command_ = s; }
   void set_publishing(bool p) { publishing_ = p; }
@@ -99,6 +100,9 @@ class Probe {
   int64_t states() const { return states_; }
   // Tick -> probe delivery latency of OCC_MOTOR_STATE (same monotonic clock in the VM).
   std::vector<int64_t> latency_us_;
+  // Deliveries later than 50 ms: (time since start, latency) [us].
+  std::vector<std::pair<int64_t, int64_t>> stalls_;
+  int64_t start_us_ = occ::MonotonicUs();
   // Longest interval between consecutive ticks seen: the VM's stalls show here.
   int64_t max_interval_us_ = 0;
   int64_t last_seq_ = -10, last_utime_ = 0;
@@ -130,7 +134,10 @@ class Probe {
   void OnState(const occ::motor_state_t& m) {
     state_ = m;
     ++states_;
-    latency_us_.push_back(occ::MonotonicUs() - m.utime);
+    const int64_t now = occ::MonotonicUs();
+    latency_us_.push_back(now - m.utime);
+    if (now - m.utime > 50000 && stalls_.size() < 20)
+      stalls_.push_back({now - start_us_, now - m.utime});
     if (m.seq == last_seq_ + 1)
       max_interval_us_ = std::max(max_interval_us_, m.utime - last_utime_);
     last_seq_ = m.seq;
@@ -146,7 +153,7 @@ class Probe {
   }
 
   lcm::LCM lcm_;
-  std::string fifo_;
+  std::ofstream control_;  // opened once: the emulator holds the FIFO open read-write
   occ::motor_state_t state_{};
   occ::can_status_t can_{};
   int64_t states_ = 0;
@@ -193,7 +200,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const double tick_ms = 1000.0 / rate_hz;
 
+  // Everything in memory before the scenario: a page fault served over 9p in the TCG VM
+  // stalls for hundreds of milliseconds.
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::printf("probe: mlockall failed\n");
   Probe p(occ::ResolveLcmUrl(lcm_url), fifo);
+  (void)ReadEvents(events_file);
   if (!p.good()) {
     std::fprintf(stderr, "LCM init failed\n");
     return 100;
@@ -405,6 +416,10 @@ int main(int argc, char** argv) {
     std::printf(
         "probe: OCC_MOTOR_STATE tick -> probe latency p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
         lat[lat.size() / 2] / 1000.0, lat[lat.size() * 99 / 100] / 1000.0, lat.back() / 1000.0);
+  }
+  for (const auto& [at, late] : p.stalls_) {
+    std::printf("probe: stall at %.0f ms: motor state delivered %.1f ms late\n", at / 1000.0,
+                late / 1000.0);
   }
   const double max_interval_ms = p.max_interval_us_ / 1000.0;
   const double max_latency_ms = lat.empty() ? 0.0 : lat.back() / 1000.0;
