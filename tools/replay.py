@@ -73,23 +73,24 @@ def first_difference(a, b):
 
 
 def compare(original, replayed):
-    """Returns (ticks compared, first difference or None). A message missing in the
-    replay is a difference too: with queues of one, a node that falls behind the
-    player drops ticks (replay slower with --speed)."""
-    compared = 0
+    """Returns (ticks compared, ticks not in the replay's recording, first difference).
+
+    Every message of every output channel of a tick is compared field by field. A tick
+    whose messages are not all in the replay's recording is counted apart: lcm-logger
+    on a busy machine drops bursts of messages (the nodes did not: the original run's
+    simulator saw every command), and a missing message says nothing about values."""
+    compared, missing = 0, 0
     for seq in sorted(original["OCC_MOTOR_CMD"]):
-        for channel in OUTPUTS:
-            a = original[channel].get(seq)
-            if a is None:
-                continue
-            b = replayed[channel].get(seq)
-            if b is None:
-                return compared, (seq, channel, "missing in the replay (dropped: try a lower --speed)")
+        pairs = [(c, original[c][seq], replayed[c].get(seq)) for c in OUTPUTS if seq in original[c]]
+        if any(b is None for _, _, b in pairs):
+            missing += 1
+            continue
+        for channel, a, b in pairs:
             diff = first_difference(a, b)
             if diff:
-                return compared, (seq, channel, diff)
+                return compared, missing, (seq, channel, diff)
         compared += 1
-    return compared, None
+    return compared, missing, None
 
 
 def main():
@@ -126,14 +127,20 @@ def main():
         return 1
     original = by_seq(log, args.build)
     replayed = by_seq(out / "run.lcmlog", args.build)
-    compared, first = compare(original, replayed)
+    compared, missing, first = compare(original, replayed)
     if first:
         seq, channel, diff = first
         print(f"[replay] DIFFERENT at tick seq {seq}, channel {channel}, {diff} "
-              f"({compared} ticks compared)")
+              f"({compared} ticks identical before it)")
+        return 1
+    total = compared + missing
+    if total == 0 or missing > 0.05 * total:
+        print(f"[replay] INCOMPLETE: {missing} of {total} ticks are not in the replay's recording "
+              f"(replay slower with --speed, or on a quieter machine)")
         return 1
     counts = ", ".join(f"{c} {len(original[c])}" for c in OUTPUTS if original[c])
-    print(f"[replay] identical: {compared} ticks, every output field equal ({counts})")
+    print(f"[replay] identical: {compared} ticks, every output field equal ({counts}); "
+          f"{missing} ticks not in the replay's recording, not compared")
     return 0
 
 

@@ -141,7 +141,13 @@ void Supervisor::WriteRunInfo() const {
 void Supervisor::StartRecorder() {
   if (options_.logger.empty() || !graph_.record) return;
   const std::string log = options_.run_dir + "/run.lcmlog";
-  recorder_pid_ = ForkExec({options_.logger, "-q", "-f", "--lcm-url=" + options_.lcm_url, log},
+  // The logger hears every channel: give its socket a large receive buffer so that a
+  // busy machine does not make it drop messages (udpm's default is the kernel's).
+  std::string url = options_.lcm_url;
+  if (url.rfind("udpm://", 0) == 0 && url.find("recv_buf_size") == std::string::npos) {
+    url += (url.find('?') == std::string::npos ? "?" : "&") + std::string("recv_buf_size=4194304");
+  }
+  recorder_pid_ = ForkExec({options_.logger, "-q", "-f", "--lcm-url=" + url, log},
                            options_.run_dir + "/lcm-logger.log", options_.lcm_url);
   Event(recorder_pid_ > 0 ? "recording every channel to " + log : "cannot start lcm-logger");
 }
