@@ -1,0 +1,1 @@
+occ_test(composition_test SOURCES composition_test.cc DEPS occ_compose)
