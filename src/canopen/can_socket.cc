@@ -203,11 +203,14 @@ bool CanSocket::RestartBus() {
 void ConfigureCanInterface(const std::string& interface, uint32_t bitrate, uint32_t restart_ms) {
   const char* name = interface.c_str();
   if (can_do_stop(name) != 0) throw std::runtime_error("can_do_stop(" + interface + ") failed");
+  // On failure the interface is started again as it was, not left down.
   if (can_set_bitrate(name, bitrate) != 0) {
+    can_do_start(name);
     throw std::runtime_error("can_set_bitrate(" + interface + ", " + std::to_string(bitrate) +
                              ") failed (a vcan interface needs --virtual-bus)");
   }
   if (can_set_restart_ms(name, restart_ms) != 0) {
+    can_do_start(name);
     throw std::runtime_error("can_set_restart_ms(" + interface + ") failed");
   }
   if (can_do_start(name) != 0) throw std::runtime_error("can_do_start(" + interface + ") failed");

@@ -14,6 +14,27 @@ cd "$repo" || exit 2
 # Real-time priorities as on the robot: bridge above the drives above the cascade.
 # rt replaces its (sub)shell, so that $! of "rt ... &" is the program's own pid.
 rt() { prio=$1; shift; if chrt -f "$prio" true 2>/dev/null; then exec chrt -f "$prio" "$@"; fi; exec "$@"; }
+# Deterministic start-up checks on the real interface (no timing involved).
+startup_fail=0
+out=$(timeout 20 "$bin/occ_motor_bridge" --interface vcan0 2>&1); code=$?
+if [ "$code" -eq 1 ] && echo "$out" | grep -q 'can_set_bitrate(vcan0, 1000000) failed'; then
+  echo "ASSERT startup.vcan_needs_virtual_bus       PASS: libsocketcan refused the bitrate on vcan: exit 1"
+else
+  echo "ASSERT startup.vcan_needs_virtual_bus       FAIL: exit $code: $out"; startup_fail=1
+fi
+out=$(timeout 20 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz 1000 2>&1); code=$?
+if [ "$code" -eq 3 ] && echo "$out" | grep -q 'refusing to start'; then
+  echo "ASSERT startup.refuses_1khz_bus_overload    PASS: exit 3, $(echo "$out" | grep 'total at')"
+else
+  echo "ASSERT startup.refuses_1khz_bus_overload    FAIL: exit $code: $out"; startup_fail=1
+fi
+if ip link show vcan0 | grep -q '<.*UP.*>'; then
+  echo "ASSERT startup.interface_left_up            PASS: vcan0 is up after the refused configuration"
+else
+  echo "ASSERT startup.interface_left_up            FAIL: vcan0 left down"; startup_fail=1
+  ip link set vcan0 up
+fi
+
 # Exit: the first failure's code; 77 (skip) only if every plant skipped.
 final=77
 for plant in $plants; do
@@ -41,4 +62,5 @@ done
 if [ "$rc" -ne 77 ] && [ "$final" -eq 77 -o "$final" -eq 0 ]; then final=$rc; fi
 done
 rc=$final
+[ "$startup_fail" -eq 0 ] || rc=1
 exit $rc

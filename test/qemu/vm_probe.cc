@@ -38,19 +38,22 @@ struct Event {
   std::string what;
 };
 
+// Plain stdio: iostreams with a locale per line are slow enough under TCG to stall the
+// probe (and with it the commands) for hundreds of milliseconds.
 std::vector<Event> ReadEvents(const std::string& path) {
   std::vector<Event> out;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string tag;
-    Event e;
-    if (!(s >> tag >> e.t_us >> e.drive) || tag != "EVENT") continue;
-    std::getline(s, e.what);
-    if (!e.what.empty() && e.what[0] == ' ') e.what.erase(0, 1);
-    out.push_back(e);
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return out;
+  char line[512];
+  while (std::fgets(line, sizeof line, f)) {
+    long long t = 0;
+    int drive = 0, used = 0;
+    if (std::sscanf(line, "EVENT %lld %d %n", &t, &drive, &used) < 2 || used == 0) continue;
+    std::string what = line + used;
+    while (!what.empty() && (what.back() == '\n' || what.back() == '\r')) what.pop_back();
+    out.push_back({t, drive, what});
   }
+  std::fclose(f);
   return out;
 }
 
