@@ -29,7 +29,16 @@ void FeedforwardNode::Warn(Throttle& throttle, const std::string& text) {
 
 void FeedforwardNode::OnWheelState(const occ::wheel_state_t& msg) {
   ++counters_.received;
-  if (!states_.Push(msg.seq, msg)) ++counters_.dropped;
+  if (!states_.Push(msg.seq, msg)) {
+    ++counters_.dropped;
+    return;
+  }
+  newest_state_seq_ = msg.seq;
+  if (pending_plan_ && msg.seq >= pending_plan_->seq) {
+    const occ::wheel_speeds_t plan = *pending_plan_;
+    pending_plan_.reset();
+    Process(plan);
+  }
 }
 
 void FeedforwardNode::OnObstacle(const occ::obstacle_t& msg) {
@@ -55,8 +64,21 @@ void FeedforwardNode::Announce(const occ::obstacle_t& msg) {
 }
 
 void FeedforwardNode::OnPlan(const occ::wheel_speeds_t& msg) {
-  const int64_t t0 = MonotonicUs();
   ++counters_.received;
+  if (pending_plan_) {  // its wheel state never came: plan it with what there is
+    const occ::wheel_speeds_t plan = *pending_plan_;
+    pending_plan_.reset();
+    Process(plan);
+  }
+  if (newest_state_seq_ < msg.seq) {
+    pending_plan_ = msg;
+    return;
+  }
+  Process(msg);
+}
+
+void FeedforwardNode::Process(const occ::wheel_speeds_t& msg) {
+  const int64_t t0 = MonotonicUs();
   const double dt_s = last_plan_utime_ < 0 || msg.utime <= last_plan_utime_
                           ? 0.0
                           : 1e-6 * (msg.utime - last_plan_utime_);

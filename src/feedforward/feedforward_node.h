@@ -2,8 +2,9 @@
 // set-points (--output) and OCC_FF_STATUS out, one each when a plan arrives, carrying
 // the plan's seq/utime. dt comes from plan utimes; handlers never throw (STYLE.md 6).
 // A plan is combined with the wheel state of its own tick and with the announcements
-// made up to its tick (common/tick_buffer.h), never with whatever arrived last, so the
-// node's output does not depend on arrival timing (replays are identical).
+// made up to its tick (common/tick_buffer.h), never with whatever arrived last; a plan
+// that overtakes its tick's wheel state waits for it (until the next plan). So the node's
+// output does not depend on arrival timing (replays are identical).
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -31,6 +32,7 @@ class FeedforwardNode {
 
  private:
   void OnPlan(const occ::wheel_speeds_t& msg);
+  void Process(const occ::wheel_speeds_t& msg);
   void OnWheelState(const occ::wheel_state_t& msg);
   void OnObstacle(const occ::obstacle_t& msg);
   void Announce(const occ::obstacle_t& msg);
@@ -42,6 +44,8 @@ class FeedforwardNode {
   HealthCounters counters_;
   TickBuffer<occ::wheel_state_t> states_;     // by tick seq
   TickBuffer<occ::obstacle_t> obstacles_{8};  // by tick utime of the announcement
+  int64_t newest_state_seq_ = -1;
+  std::optional<occ::wheel_speeds_t> pending_plan_;  // waits for its tick's wheel state
   std::optional<WheelState> state_;
   int64_t state_utime_ = -1;
   int64_t last_plan_utime_ = -1;
