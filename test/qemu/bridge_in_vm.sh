@@ -48,9 +48,12 @@ for rate in $rates; do
   rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" --lock-memory \
     >/tmp/bridge.log 2>&1 &
   bridge=$!
+  # The probe's report goes to a file: the VM's serial console is slow enough under TCG
+  # to stall whoever writes to it.
   (rt 30 "$probe" --fifo /tmp/emu.ctl --events /tmp/emu.log --bridge-pid "$bridge" \
-    --bridge-log /tmp/bridge.log --plant "$plant" --rate-hz "$rate")
+    --bridge-log /tmp/bridge.log --plant "$plant" --rate-hz "$rate" >/tmp/probe.log 2>&1)
   rc=$?
+  cat /tmp/probe.log
   kill "$emu" "$bridge" 2>/dev/null
   wait 2>/dev/null
   echo "--- bridge log (head) ---"

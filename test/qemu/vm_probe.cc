@@ -305,9 +305,22 @@ int main(int argc, char** argv) {
 
   // 4. A drive fault: EMCY into the status, fault reset, back to Operation Enabled.
   p.Wait(100);
+  const int32_t emcy_before = p.can().emcy_count[1];
+  const int32_t resets_before = p.can().fault_resets[1];
   p.Control("fault 1 0x2310");
   t = p.RunUntil([&] { return p.Bit(1, ms::kFault) && p.Bit(1, ms::kEmcy); }, 500);
-  Check("fault.emcy_in_status", t >= 0, Fmt("fault + EMCY bits after %.1f ms", t));
+  // The fault may come and go between two motor states the probe sees (queue 1); the
+  // bridge's counters in OCC_CAN_STATUS keep it.
+  auto counted_now = [&] {
+    return p.can().emcy_count[1] >= emcy_before + 2 &&  // fault + error reset
+           p.can().fault_resets[1] > resets_before;
+  };
+  p.RunUntil(counted_now, 1000);
+  const bool counted = counted_now();
+  Check("fault.emcy_in_status", t >= 0 || counted,
+        Fmt("fault + EMCY bits seen after %.1f ms (-1: between two seen ticks); EMCY count "
+            "+%.0f, fault resets +%.0f in OCC_CAN_STATUS",
+            t, p.can().emcy_count[1] - emcy_before, p.can().fault_resets[1] - resets_before));
   t = p.RunUntil([&] { return p.AllUsable(); }, 2000);
   Check("fault.reset_recovers", t >= 0, Fmt("operation enabled again after %.0f ms", t));
 
