@@ -228,6 +228,7 @@ int main(int argc, char** argv) {
   // The VM must hold the cycle for the checks to mean anything: under TCG on a loaded
   // host it may not. Ticks executed come from seq (the bridge runs one tick per timer
   // wake-up, however late); intervals from utime of consecutive seqs.
+  p.Wait(200);  // the commands start with the first motor states: let the cascade settle
   {
     std::vector<int64_t> dt;
     int stale = 0;
