@@ -11,7 +11,9 @@ watchdog_ms: 20.0         # no fresh OCC_MOTOR_CMD for this long -> target 0
 watchdog_action: zero_velocity   # or quick_stop (drives ramp on 0x6085 and hold)
 heartbeat:
   bridge_period_ms: 10.0    # bridge producer
-  drive_consumer_ms: 40.0   # drives fault (and ramp to 0) when the bridge is silent this long
+  drive_consumer_ms: 30.0   # drives fault and ramp to 0 when the bridge is silent this long:
+                            # 3 missed heartbeats; leaves the physics robot ~25 ms of the
+                            # 100 ms stop budget to brake
   drive_period_ms: 20.0     # drives' producer (0x1017)
   bridge_timeout_ms: 60.0   # bridge reports a drive lost after this
 sdo_timeout_ms: 50.0

@@ -28,7 +28,7 @@ struct MotorBridgeConfig {
   double watchdog_ms = 20.0;
   WatchdogAction watchdog_action = WatchdogAction::kZeroVelocity;
   double bridge_heartbeat_ms = 10.0;   // bridge producer period
-  double drive_consumer_ms = 40.0;     // drives fault if the bridge is silent this long
+  double drive_consumer_ms = 30.0;     // drives fault if the bridge is silent this long
   double drive_heartbeat_ms = 20.0;    // drives' producer period (0x1017)
   double heartbeat_timeout_ms = 60.0;  // bridge declares a drive lost after this
   double sdo_timeout_ms = 50.0;

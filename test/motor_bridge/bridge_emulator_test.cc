@@ -37,7 +37,7 @@ TEST(MotorBridgeBoot, AllFourDrivesReachOperationEnabledInCyclicSyncVelocity) {
     EXPECT_EQ(od.Get(canopen::kTpdoMap, 2), 0x606C0020u);
     EXPECT_EQ(od.Get(canopen::kRpdoMap, 2), 0x60FF0020u);
     EXPECT_EQ(od.Get(canopen::kCommCyclePeriod, 0), 2000u);
-    EXPECT_EQ(od.Get(canopen::kConsumerHeartbeat, 1), (127u << 16) | 40u);
+    EXPECT_EQ(od.Get(canopen::kConsumerHeartbeat, 1), (127u << 16) | 30u);
     EXPECT_EQ(od.Get(canopen::kProducerHeartbeat, 0), 20u);
     EXPECT_EQ(rig.emu.drive(i).nmt(), canopen::NmtState::kOperational);
     EXPECT_EQ(rig.bridge.status().drives[i].sdo_failure, "");
