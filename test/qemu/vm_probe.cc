@@ -295,11 +295,12 @@ int main(int argc, char** argv) {
                 ms::Usable(p.state().status[3]);
   Check("heartbeat.others_hold", others, "drives 0,1,3 stay usable (operation enabled)");
   // The first-order drives are independent; on the physics robot a wheel that stops
-  // loads the others through the body, so their speed error is physics, not the bridge.
+  // loads the others through the body, so their error is not the bridge's alone: shown,
+  // not asserted.
   if (physics) {
     std::printf(
         "ASSERT %-34s INFO: drives 0,1,3 worst error %.4f over 300 ms while drive 2 "
-        "stops (coupled through the robot)\n",
+        "stops (not asserted on the coupled robot)\n",
         "heartbeat.others_follow", e);
   } else {
     Timing("heartbeat.others_follow", e <= follow_tol,
