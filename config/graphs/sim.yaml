@@ -23,7 +23,7 @@ nodes:
     command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel ${DT_INPUT}
     host: robot
   - name: planar_control
-    command: occ_planar_control --robot ${REPO}/config/robot.yaml --config ${REPO}/config/planar_control.yaml
+    command: occ_planar_control --robot ${REPO}/config/robot.yaml --config ${REPO}/config/planar_control.yaml --teleop-sync-from-start
     host: base
   - name: feedforward
     command: occ_feedforward --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedforward.yaml --mode ${FF_MODE} --input OCC_WHEEL_PLAN --output OCC_WHEEL_FF

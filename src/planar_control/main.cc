@@ -18,11 +18,13 @@ struct Flags {
   std::string lcm_url;
   std::string config = "config/planar_control.yaml";
   std::string robot = "config/robot.yaml";
+  bool teleop_sync_from_start = false;
 };
 
 int Run(const Flags& flags) {
   const occ::RobotConfig robot = occ::LoadRobotConfig(flags.robot);
-  const occ::planar::PlanarConfig config = occ::planar::LoadPlanarConfig(flags.config, robot);
+  occ::planar::PlanarConfig config = occ::planar::LoadPlanarConfig(flags.config, robot);
+  if (flags.teleop_sync_from_start) config.teleop_sync_from_start = true;
   lcm::LCM lcm(occ::ResolveLcmUrl(flags.lcm_url));
   if (!lcm.good()) {
     spdlog::error("planar_control: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
@@ -42,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
   app.add_option("--config", flags.config, "planar control config")->capture_default_str();
   app.add_option("--robot", flags.robot, "robot config (geometry)")->capture_default_str();
+  app.add_flag("--teleop-sync-from-start", flags.teleop_sync_from_start,
+               "wait for the tick-stamped teleop command from the first tick (lockstep graphs)");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

@@ -25,6 +25,7 @@ PlanarConfig ReadPlanarConfig(const ConfigReader& c, const RobotConfig& robot) {
   p.max_step_s = c.GetDouble("max_step_s", p.max_step_s, Range::Closed(1e-4, 1.0));
   p.teleop_sync_wait_s =
       c.GetDouble("teleop_sync_wait_s", p.teleop_sync_wait_s, Range::Closed(0.0, 10.0));
+  p.teleop_sync_from_start = c.GetBool("teleop_sync_from_start", p.teleop_sync_from_start);
   c.Finish();
   return p;
 }

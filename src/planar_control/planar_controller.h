@@ -38,6 +38,10 @@ struct PlanarConfig {
   // Lockstep with a tick-clock teleop (planar_node.h): how long (wall clock) a tick may
   // wait for the teleop's command stamped with it; 0 = never wait.
   double teleop_sync_wait_s = 0.05;
+  // Wait for the tick-stamped command from the very first tick, not only once the teleop
+  // has been seen stamping ticks: the start of a lockstep run (and of its replay) is then
+  // deterministic too. For graphs whose teleop is a tick-clock mission.
+  bool teleop_sync_from_start = false;
 };
 
 // Loads config/planar_control.yaml; geometry comes from the robot config.

@@ -14,6 +14,7 @@ PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config) : lcm_(lcm), c
   // for every node's readiness before it starts ticking.
   counters_.ready = true;
   counters_.state = "waiting for ticks";
+  teleop_tick_locked_ = config.teleop_sync_from_start;
   Subscribe<occ::teleop_t>(lcm_, channel::kTeleop, kControlQueue,
                            [this](const occ::teleop_t& m) { OnTeleop(m); });
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
