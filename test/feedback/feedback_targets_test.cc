@@ -86,8 +86,8 @@ std::vector<sim::EdgeMeasures> ExactRatio(const std::string& track) {
 
 constexpr int kConcave1 = 0, kApex = 1, kConcave2 = 2;
 const char* kHorizontal = "sim/tracks/reference.yaml";
-const char* kUp = "sim/tracks/reference_vertical_up.yaml";
-const char* kDown = "sim/tracks/reference_vertical_down.yaml";
+const char* kUp = "sim/tracks/reference_wall_up.yaml";
+const char* kDown = "sim/tracks/reference_wall_down.yaml";
 
 TEST(FeedbackTargets, HorizontalDefaultRemovesTheFightAtTheConcaveEdgeAndTheApex) {
   const RunResult none = RunMode(kHorizontal, Uncontrolled());
