@@ -148,7 +148,11 @@ RunReport MeasureRun(const std::string& log, const std::string& track_file,
   report.sim_time_s = samples.back().time_s - samples.front().time_s;
   const auto& first_truth = ticks.begin()->second.truth;
   const auto& last_truth = ticks.rbegin()->second.truth;
-  report.distance_m = last_truth.path_length_m - first_truth.path_length_m;
+  // Real distance (Table D.1): the net wheel-centre travel along the profile, the same
+  // definition as the simulator's tests (sim/physics/run.cc); path_length_m would also
+  // count the small back-and-forth of the body over a convex apex.
+  report.distance_m = 0.5 * ((last_truth.s_front_m - first_truth.s_front_m) +
+                             (last_truth.s_rear_m - first_truth.s_rear_m));
 
   std::array<double, 4> travel{};
   for (int m = 0; m < 4; ++m) {

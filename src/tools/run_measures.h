@@ -37,7 +37,7 @@ struct RunReport {
   std::string log_file, track_file;
   int64_t ticks = 0;
   double sim_time_s = 0.0;
-  double distance_m = 0.0;  // ground-truth wheel-centre path
+  double distance_m = 0.0;  // ground truth: net wheel-centre travel along the profile
   double slip = 0.0;        // Table D.1 method, fraction
   std::vector<EdgeReport> edges;
   std::vector<SeriesRow> series;
