@@ -44,6 +44,9 @@ for m in $mods; do
     *) cp "$f" "$work/rd/mod/$(printf %02d $i)-$m.ko" ;;
   esac
 done
+# The checkout, if it lives under /tmp (the VM mounts a fresh tmpfs there).
+checkout=$(cd "$(dirname "$0")/../.." && pwd -P)
+case "$checkout" in /tmp/*) printf '%s' "$checkout" >"$work/rd/keep" ;; *) : >"$work/rd/keep" ;; esac
 printf '%s\n' "$check" >"$work/rd/cmd"
 cat >"$work/rd/init" <<'INIT'
 #!/bin/busybox sh
@@ -56,7 +59,16 @@ for m in /mod/*.ko; do /bin/busybox insmod "$m" || echo "OCC_VM: insmod $m faile
 /bin/busybox mount -t proc proc /host/proc
 /bin/busybox mount -t sysfs sys /host/sys
 /bin/busybox mount -t devtmpfs dev /host/dev
+# A fresh tmpfs on /tmp, but a checkout that lives under the host's /tmp (CI clones
+# may) stays visible at its own path: bind it back from the host's /tmp.
+/bin/busybox mkdir -p /oldtmp
+/bin/busybox mount -o bind /host/tmp /oldtmp
 /bin/busybox mount -t tmpfs tmp /host/tmp
+if [ -s /keep ]; then
+  keep=$(/bin/busybox cat /keep)
+  /bin/busybox mkdir -p "/host$keep"
+  /bin/busybox mount -o bind "/oldtmp${keep#/tmp}" "/host$keep"
+fi
 /bin/busybox chroot /host /usr/bin/env -i PATH=/usr/bin:/bin HOME=/tmp "$(/bin/busybox cat /cmd)"
 echo "OCC_VM_RC=$?"
 /bin/busybox poweroff -f
