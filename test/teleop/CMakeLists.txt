@@ -25,8 +25,9 @@ occ_target_defaults(teleop_uinput_pad_check)
 add_test(NAME teleop_gamepad_uinput_in_qemu
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gamepad_vm_test.sh ${PROJECT_BINARY_DIR}/qemu-cache
                  $<TARGET_FILE:teleop_uinput_pad_check>)
+# RUN_SERIAL: two TCG VMs on two cores starve each other (the CAN test then skips).
 set_tests_properties(teleop_gamepad_uinput_in_qemu PROPERTIES LABELS integration TIMEOUT 300
-                     SKIP_RETURN_CODE 77)
+                     SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # Keyboard teleop in a pseudo-terminal: raw mode, keys, quit, terminal restored (q, SIGTERM).
 add_test(NAME teleop_keyboard_in_pty
