@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Check of ./occ replay (run inside test/netns_run.sh: tools/replay_check.sh BUILD LCM_BIN).
+# Check of ./occ replay, run inside test/netns_run.sh: replay_test.sh BUILD LCM_BIN.
 # Records a run of the simulator graph (feedforward + feedback active over a concave
 # 135° edge), replays its inputs into a fresh graph of the control nodes with the real
 # lcm-logplayer, and requires every control output to be identical tick by tick.
