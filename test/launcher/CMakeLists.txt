@@ -18,15 +18,10 @@ add_test(NAME launcher_systemd_units_verify
 set_tests_properties(launcher_systemd_units_verify PROPERTIES LABELS integration TIMEOUT 60
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-# A recorded lockstep run replays identically through the real lcm-logplayer.
-add_test(NAME replay_of_a_recorded_run_is_identical
-         COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
-                 ${OCC_LCM_PREFIX}/bin)
 # Two hosts (network namespaces joined by a veth pair): the same results as one host.
 add_test(NAME two_hosts_on_a_veth_lan_equal_one_host
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${PROJECT_BINARY_DIR})
-# Both are timing-sensitive only through the transport (a node that falls behind the
-# log player drops a tick): they run alone.
-set_tests_properties(replay_of_a_recorded_run_is_identical two_hosts_on_a_veth_lan_equal_one_host
+# It compares two lockstep runs (timing-independent by design); it runs alone.
+set_tests_properties(two_hosts_on_a_veth_lan_equal_one_host
                      PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Check of ./occ replay, run inside test/netns_run.sh: replay_test.sh BUILD LCM_BIN.
+# Check of ./occ replay: test/netns_run.sh tools/replay_check.sh BUILD LCM_BIN. Not in
+# ctest: a replay through lcm-logplayer has no back-pressure, and in a fresh CI-like run
+# one drivetrain command differed after 2790 identical ticks (see the launcher issue).
 # Records a run of the simulator graph (feedforward + feedback active over a concave
 # 135° edge), replays its inputs into a fresh graph of the control nodes with the real
 # lcm-logplayer, and requires every control output to be identical tick by tick.
 set -uo pipefail
+cd "$(dirname "$0")/.."
 build=$1 lcm_bin=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 "$build/bin/occ_launch" config/graphs/sim.yaml --run-dir "$tmp/run" --status-interval-s 0 \
