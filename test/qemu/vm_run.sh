@@ -1,6 +1,6 @@
 #!/bin/sh
-# Boots Debian 12's own kernel in QEMU with SocketCAN (can-dev, vcan, can, can-raw)
-# loaded and the host root shared read-only over virtio-9p, then runs one command
+# Boots Debian 12's own kernel in QEMU with SocketCAN (can-dev, vcan, can, can-raw; or
+# the modules in $OCC_VM_MODULES) loaded and the host root shared read-only over virtio-9p, then runs one command
 # inside the VM, chrooted into the host root, so build-tree binaries run unchanged.
 #
 #   vm_run.sh CACHE_DIR COMMAND [ARGS...]
@@ -34,8 +34,10 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/occ-vm.XXXXXX")
 trap 'rm -rf "$work"' EXIT INT TERM
 mkdir -p "$work/rd/bin" "$work/rd/mod" "$work/rd/host" "$work/rd/proc" "$work/rd/sys" "$work/rd/dev"
 cp "$busybox" "$work/rd/bin/busybox"
+# 9p for the host root, then the test's own modules in dependency order
+# (OCC_VM_MODULES; default SocketCAN, test/teleop/gamepad_vm_test.sh passes evdev uinput).
 mods="virtio_ring virtio virtio_pci_modern_dev virtio_pci_legacy_dev virtio_pci netfs fscache
-      9pnet 9pnet_virtio 9p can-dev vcan can can-raw"
+      9pnet 9pnet_virtio 9p ${OCC_VM_MODULES:-can-dev vcan can can-raw}"
 i=0
 for m in $mods; do
   f=$(find "$moddir" -name "$m.ko" -o -name "$m.ko.xz" -o -name "$m.ko.zst" | head -n1)

@@ -1,86 +1,13 @@
 #!/bin/sh
 # Boots Debian 12's own kernel in QEMU with evdev and uinput loaded (this machine's kernel
 # has no uinput; DESIGN.md §5), shares the host root read-only over virtio-9p and runs
-# CHECK (teleop_uinput_pad_check) inside, chrooted into the host root.
+# CHECK (teleop_uinput_pad_check) inside, chrooted into the host root: the VM recipe of
+# test/qemu/vm_run.sh with other modules.
 #
 #   gamepad_vm_test.sh CACHE_DIR CHECK
 #
-# The kernel package comes from test/qemu/fetch_kernel.sh (apt-get download + dpkg-deb,
-# never installed) into CACHE_DIR. Exit 77 = cannot run here (ctest SKIP), reason on stderr.
+# Exit 77 = cannot run here (ctest SKIP), reason on stderr.
 set -eu
-cache=$1
-check=$(readlink -f "$2")
 here=$(cd "$(dirname "$0")" && pwd)
-skip() { echo "SKIP: $*" >&2; exit 77; }
-
-command -v qemu-system-x86_64 >/dev/null 2>&1 || skip "qemu-system-x86_64 not installed"
-busybox=$(command -v busybox || true)
-[ -n "$busybox" ] || skip "busybox not installed (busybox-static)"
-if command -v readelf >/dev/null 2>&1 && readelf -l "$busybox" 2>/dev/null | grep -q INTERP; then
-  skip "$busybox is dynamically linked: the initramfs needs busybox-static"
-fi
-command -v cpio >/dev/null 2>&1 || skip "cpio not installed"
-fetch=$here/../qemu/fetch_kernel.sh
-[ -x "$fetch" ] || skip "test/qemu/fetch_kernel.sh not available"
-kroot=$("$fetch" "$cache") || exit $?
-kver=$(ls "$kroot/lib/modules" | head -n1)
-moddir=$kroot/lib/modules/$kver/kernel
-
-work=$(mktemp -d "${TMPDIR:-/tmp}/occ-pad-vm.XXXXXX")
-trap 'rm -rf "$work"' EXIT INT TERM
-mkdir -p "$work/rd/bin" "$work/rd/mod" "$work/rd/host" "$work/rd/proc" "$work/rd/sys" "$work/rd/dev"
-cp "$busybox" "$work/rd/bin/busybox"
-# 9p for the host root, then evdev before uinput (uinput has no other dependencies).
-mods="virtio_ring virtio virtio_pci_modern_dev virtio_pci_legacy_dev virtio_pci netfs fscache
-      9pnet 9pnet_virtio 9p evdev uinput"
-i=0
-for m in $mods; do
-  f=$(find "$moddir" -name "$m.ko" -o -name "$m.ko.xz" -o -name "$m.ko.zst" | head -n1)
-  [ -n "$f" ] || { echo "module $m missing in $kroot" >&2; exit 1; }
-  i=$((i + 1))
-  case $f in
-    *.xz) xz -dc "$f" >"$work/rd/mod/$(printf %02d $i)-$m.ko" ;;
-    *.zst) zstd -qdc "$f" >"$work/rd/mod/$(printf %02d $i)-$m.ko" ;;
-    *) cp "$f" "$work/rd/mod/$(printf %02d $i)-$m.ko" ;;
-  esac
-done
-# The checkout, if it lives under /tmp (the VM mounts a fresh tmpfs there).
-checkout=$(cd "$(dirname "$0")/../.." && pwd -P)
-case "$checkout" in /tmp/*) printf '%s' "$checkout" >"$work/rd/keep" ;; *) : >"$work/rd/keep" ;; esac
-printf '%s\n' "$check" >"$work/rd/cmd"
-cat >"$work/rd/init" <<'INIT'
-#!/bin/busybox sh
-/bin/busybox mount -t proc proc /proc
-/bin/busybox mount -t sysfs sys /sys
-/bin/busybox mount -t devtmpfs dev /dev
-for m in /mod/*.ko; do /bin/busybox insmod "$m" || echo "OCC_VM: insmod $m failed"; done
-/bin/busybox mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 hostroot /host ||
-  echo "OCC_VM: 9p mount failed"
-/bin/busybox mount -t proc proc /host/proc
-/bin/busybox mount -t sysfs sys /host/sys
-/bin/busybox mount -t devtmpfs dev /host/dev
-# A fresh tmpfs on /tmp, but a checkout that lives under the host's /tmp (CI clones
-# may) stays visible at its own path: bind it back from the host's /tmp.
-/bin/busybox mkdir -p /oldtmp
-/bin/busybox mount -o bind /host/tmp /oldtmp
-/bin/busybox mount -t tmpfs tmp /host/tmp
-if [ -s /keep ]; then
-  keep=$(/bin/busybox cat /keep)
-  /bin/busybox mkdir -p "/host$keep"
-  /bin/busybox mount -o bind "/oldtmp${keep#/tmp}" "/host$keep"
-fi
-/bin/busybox chroot /host /usr/bin/env -i PATH=/usr/bin:/bin HOME=/tmp "$(/bin/busybox cat /cmd)"
-echo "OCC_VM_RC=$?"
-/bin/busybox poweroff -f
-INIT
-chmod +x "$work/rd/init"
-(cd "$work/rd" && find . | cpio -o -H newc --quiet) >"$work/initrd"
-timeout "${OCC_VM_TIMEOUT:-240}" qemu-system-x86_64 -M pc -accel tcg -m 512 -smp 1 \
-  -nographic -no-reboot -kernel "$kroot/boot/vmlinuz-$kver" -initrd "$work/initrd" \
-  -append "console=ttyS0 panic=-1 quiet loglevel=3" \
-  -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
-  -nic none </dev/null >"$work/console" 2>&1 || true
-tr -d '\r' <"$work/console" | grep -v '^OCC_VM_RC=' || true
-rc=$(tr -d '\r' <"$work/console" | sed -n 's/^OCC_VM_RC=\([0-9]*\)$/\1/p' | tail -n1)
-[ -n "$rc" ] || { echo "VM did not report an exit code (boot failure or timeout)" >&2; exit 1; }
-exit "$rc"
+OCC_VM_MODULES="evdev uinput" OCC_VM_TIMEOUT=${OCC_VM_TIMEOUT:-240} \
+  exec "$here/../qemu/vm_run.sh" "$1" "$(readlink -f "$2")"
