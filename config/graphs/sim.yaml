@@ -10,6 +10,7 @@ vars:
   TRACK: sim/tracks/reference.yaml
   MISSION: config/missions/reference_track.yaml
   SEED: "1"
+  SIM_ROBOT: ${REPO}/config/robot.yaml  # the simulated robot (calibration runs give another)
   RATE_HZ: "500"
   DURATION_S: "0"  # simulated seconds; 0 = until the rear wheel passes the track's end
   FF_ENABLED: "true"
@@ -36,8 +37,9 @@ nodes:
   - name: teleop
     command: occ_teleop --source mission --mission ${REPO}/${MISSION}
     host: base
+    ends_graph: true  # a mission that ends before the track (calibration) ends the run
   - name: sim
-    command: occ_sim --track ${REPO}/${TRACK} --robot ${REPO}/config/robot.yaml --mode lockstep --rate-hz ${RATE_HZ} --seed ${SEED} --duration-s ${DURATION_S}
+    command: occ_sim --track ${REPO}/${TRACK} --robot ${SIM_ROBOT} --mode lockstep --rate-hz ${RATE_HZ} --seed ${SEED} --duration-s ${DURATION_S}
     host: robot
     simulator: true
     ends_graph: true

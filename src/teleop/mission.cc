@@ -13,11 +13,16 @@ constexpr double kPi = 3.14159265358979323846;
 Segment ReadSegment(const ConfigReader& c) {
   Segment s;
   s.linear_speed_m_s = c.GetDouble("linear_speed_m_s", 0.0, Range::Closed(-1.0, 1.0));
+  s.linear_speed_end_m_s =
+      c.GetDouble("linear_speed_end_m_s", s.linear_speed_m_s, Range::Closed(-1.0, 1.0));
   s.angular_speed_rad_s = c.GetDouble("angular_speed_rad_s", 0.0, Range::Closed(-10.0, 10.0));
   s.deadman = c.GetBool("deadman", true);
   const int given = int{c.Has("duration_s")} + int{c.Has("distance_m")} + int{c.Has("angle_deg")};
   if (given != 1) {
     c.Fail("duration_s", "give exactly one of duration_s, distance_m, angle_deg");
+  }
+  if (c.Has("linear_speed_end_m_s") && !c.Has("duration_s")) {
+    c.Fail("linear_speed_end_m_s", "a ramp needs duration_s");
   }
   if (c.Has("duration_s")) {
     s.duration_s = c.GetDouble("duration_s", Range::Positive());
@@ -93,7 +98,10 @@ MissionSample SampleMission(const Mission& mission, double t_s) {
     if (t_s < start + s.duration_s) {
       MissionSample out;
       out.deadman = s.deadman;
-      out.linear_speed_m_s = s.deadman ? s.linear_speed_m_s : 0.0;
+      const double f = (t_s - start) / s.duration_s;  // ramp: linear over the segment
+      const double v =
+          s.linear_speed_m_s + std::max(0.0, f) * (s.linear_speed_end_m_s - s.linear_speed_m_s);
+      out.linear_speed_m_s = s.deadman ? v : 0.0;
       out.angular_speed_rad_s = s.deadman ? s.angular_speed_rad_s : 0.0;
       out.segment = static_cast<int>(i);
       return out;

@@ -7,6 +7,8 @@
 //   segments:                          # played in order
 //     - linear_speed_m_s: 0.02         # default 0
 //       angular_speed_rad_s: 0.0       # default 0, positive = turn left
+//       linear_speed_end_m_s: 0.08     # optional: a ramp from linear_speed_m_s to this
+//                                      # over the segment (needs duration_s)
 //       deadman: true                  # default true; false = stop (deadman released)
 //       duration_s: 15.0               # exactly one of duration_s, distance_m, angle_deg:
 //     - {linear_speed_m_s: 0.02, distance_m: 0.3}       # duration = distance / |v|
@@ -25,6 +27,7 @@ namespace occ::teleop {
 struct Segment {
   double duration_s = 0.0;
   double linear_speed_m_s = 0.0;
+  double linear_speed_end_m_s = 0.0;  // = linear_speed_m_s unless the segment is a ramp
   double angular_speed_rad_s = 0.0;
   bool deadman = true;
 };

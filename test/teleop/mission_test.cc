@@ -44,6 +44,26 @@ TEST(Mission, SamplesFollowSegmentsWithHalfOpenBoundaries) {
   EXPECT_EQ(done.linear_speed_m_s, 0.0);
 }
 
+TEST(Mission, RampSegmentInterpolatesTheLinearSpeed) {
+  const Mission m = ParseMission(
+      "segments:\n"
+      "  - {duration_s: 1.0}\n"
+      "  - {linear_speed_m_s: 0.01, linear_speed_end_m_s: -0.03, duration_s: 4.0}\n",
+      "ramp.yaml");
+  EXPECT_DOUBLE_EQ(SampleMission(m, 0.5).linear_speed_m_s, 0.0);
+  EXPECT_DOUBLE_EQ(SampleMission(m, 1.0).linear_speed_m_s, 0.01);
+  EXPECT_NEAR(SampleMission(m, 3.0).linear_speed_m_s, -0.01, 1e-12);
+  EXPECT_NEAR(SampleMission(m, 4.999).linear_speed_m_s, 0.01 - 0.04 * 3.999 / 4.0, 1e-12);
+  try {
+    ParseMission(
+        "segments:\n  - {linear_speed_m_s: 0.01, linear_speed_end_m_s: 0.02, distance_m: 1}\n",
+        "bad.yaml");
+    FAIL() << "a ramp without duration_s was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("linear_speed_end_m_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Mission, ReleasedDeadmanSegmentCommandsZero) {
   const Mission m = ParseMission(
       "segments:\n  - {linear_speed_m_s: 0.02, duration_s: 1, deadman: false}\n", "m.yaml");
