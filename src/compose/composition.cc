@@ -48,7 +48,8 @@ struct Composition::Impl {
   }
 
   void Announce(const sim::Truth& truth, int64_t utime);
-  const TickRecord& Step();
+  const TickRecord& Answer();
+  void Advance();
 
   ComposeConfig config;
   sim::Simulator sim;
@@ -91,7 +92,7 @@ void Composition::Impl::Announce(const sim::Truth& truth, int64_t utime) {
   }
 }
 
-const TickRecord& Composition::Impl::Step() {
+const TickRecord& Composition::Impl::Answer() {
   TickRecord& r = record;
   const sim::SensorReadings& readings = sim.sensors();
   r.truth = sim.truth();
@@ -142,15 +143,24 @@ const TickRecord& Composition::Impl::Step() {
   } else if (cmd.command) {
     r.motor_cmd = drivetrain::ToLcm(*cmd.command);
   }  // else: the simulator times out and keeps the previous command
-  std::array<double, kNumWheels> target{};
-  for (int i = 0; i < kNumWheels; ++i) target[i] = r.motor_cmd.velocity_rad_s[i];
-  sim.Step(target, r.motor_cmd.enable);
   return r;
+}
+
+void Composition::Impl::Advance() {
+  std::array<double, kNumWheels> target{};
+  for (int i = 0; i < kNumWheels; ++i) target[i] = record.motor_cmd.velocity_rad_s[i];
+  sim.Step(target, record.motor_cmd.enable);
 }
 
 Composition::Composition(const ComposeConfig& config) : impl_(std::make_unique<Impl>(config)) {}
 Composition::~Composition() = default;
-const TickRecord& Composition::Step() { return impl_->Step(); }
+const TickRecord& Composition::Step() {
+  impl_->Answer();
+  impl_->Advance();
+  return impl_->record;
+}
+const TickRecord& Composition::Answer() { return impl_->Answer(); }
+void Composition::Advance() { impl_->Advance(); }
 bool Composition::finished() const { return impl_->sim.finished(); }
 const sim::Simulator& Composition::simulator() const { return impl_->sim; }
 const ComposeConfig& Composition::config() const { return impl_->config; }

@@ -85,7 +85,14 @@ class Composition {
   Composition& operator=(const Composition&) = delete;
 
   // The cascade answers the simulator's current tick, then the simulator steps once.
+  // Equal to Answer() followed by Advance().
   const TickRecord& Step();
+  // The stages alone: the cascade answers the simulator's current tick (the record's
+  // motor command), without stepping the simulator. Call Advance() before the next
+  // Answer(); the benchmark times the stages apart from the physics this way.
+  const TickRecord& Answer();
+  // Steps the simulator once on the motor command of the last Answer().
+  void Advance();
   bool finished() const;
   const sim::Simulator& simulator() const;
   const ComposeConfig& config() const;

@@ -55,6 +55,24 @@ TEST(Composition, TwoRunsWithTheSameSeedAreIdentical) {
   }
 }
 
+TEST(Composition, AnswerThenAdvanceIsOneStep) {
+  // The benchmark times Answer() (the stages) apart from Advance() (the physics).
+  const ComposeConfig config =
+      Config(Stages{true, ff::Mode::kExact, true, feedback::Mode::kDefault});
+  Composition a(config), b(config);
+  for (int k = 0; k < kTicks; ++k) {
+    const TickRecord ta = a.Step();
+    const TickRecord tb = b.Answer();
+    EXPECT_EQ(b.simulator().sensors().seq, k) << "Answer() must not step the simulator";
+    b.Advance();
+    ASSERT_EQ(ta.motor_cmd.seq, tb.motor_cmd.seq);
+    for (int i = 0; i < kNumWheels; ++i) {
+      ASSERT_EQ(ta.motor_cmd.velocity_rad_s[i], tb.motor_cmd.velocity_rad_s[i]) << k;
+    }
+  }
+  EXPECT_EQ(b.simulator().sensors().seq, kTicks);
+}
+
 TEST(Composition, TheSimulatedRobotMayDifferFromTheControllersConfig) {
   ComposeConfig config = Config(Stages{});
   config.sim_robot.geometry.wheel_radius_m *= 1.05;
