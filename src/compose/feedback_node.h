@@ -1,0 +1,52 @@
+// The feedback stage wired to LCM as an object, so that occ_composed can host it beside
+// the other stages on one LCM instance:
+//   OCC_WHEEL_STATE + set-points (input channel) in; corrected set-points (output
+//   channel, same seq/utime) and OCC_FB_STATUS out, one each per input set-point.
+// The same wiring as src/feedback/main.cc (which keeps its own copy): wheel states wait
+// until the set-points of their tick arrive, set-points that overtake their tick's wheel
+// state wait for it (until the next set-points), so the output does not depend on
+// arrival timing. test/compose's equality test checks both against each other.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+#include <optional>
+#include <string>
+
+#include "common/node.h"
+#include "common/tick_buffer.h"
+#include "feedback/feedback_controller.h"
+#include "occ/wheel_speeds_t.hpp"
+#include "occ/wheel_state_t.hpp"
+
+namespace occ::compose {
+
+class FeedbackNode {
+ public:
+  // Subscribes on `lcm`; `lcm` must outlive the node.
+  FeedbackNode(lcm::LCM& lcm, const feedback::Config& config, std::string input_channel,
+               std::string output_channel);
+  FeedbackNode(const FeedbackNode&) = delete;
+  FeedbackNode& operator=(const FeedbackNode&) = delete;
+
+  const HealthCounters& counters() const { return counters_; }
+
+ private:
+  void OnWheelState(const occ::wheel_state_t& msg);
+  void OnSetpoint(const occ::wheel_speeds_t& msg);
+  void Feed(const occ::wheel_state_t& msg);
+  void Process(const occ::wheel_speeds_t& msg);
+  void ReleasePending();
+
+  lcm::LCM& lcm_;
+  feedback::Mode mode_;
+  feedback::FeedbackController controller_;
+  std::string output_channel_;
+  HealthCounters counters_;
+  TickBuffer<occ::wheel_state_t> states_;
+  int64_t newest_state_seq_ = -1;
+  std::optional<occ::wheel_speeds_t> pending_;
+  Throttle reject_log_;
+  Throttle stale_log_;
+};
+
+}  // namespace occ::compose
