@@ -39,13 +39,17 @@ CompositionResult BenchComposition(const std::string& repo_dir, int64_t ticks) {
     every.push_back(Us(t1 - t0));
     if (r.ff_status.active) crossing.push_back(every.back());
     c.Advance();
-    if (k % 16 == 0) overhead.push_back(Us(Clock::now() - Clock::now()));
+    if (k % 16 == 0) {
+      const auto a = Clock::now();
+      const auto b = Clock::now();
+      overhead.push_back(Us(b - a));
+    }
   }
   CompositionResult out;
   out.ticks = static_cast<int64_t>(every.size());
   out.stage_us = Summarize(std::move(every));
   out.stage_crossing_us = Summarize(std::move(crossing));
-  out.clock_overhead_us = -Median(std::move(overhead));
+  out.clock_overhead_us = Median(std::move(overhead));
   return out;
 }
 
