@@ -31,7 +31,7 @@ constexpr const char* kReferenceTrack = "/sim/tracks/reference.yaml";
 CompositionResult BenchComposition(const std::string& repo_dir, int64_t ticks) {
   const compose::Stages all{true, ff::Mode::kExact, true, feedback::Mode::kDefault};
   compose::Composition c(compose::LoadComposeConfig(repo_dir, repo_dir + kReferenceTrack, all));
-  std::vector<double> every, crossing, overhead;
+  std::vector<double> every, crossing, empty;
   for (int64_t k = 0; (ticks <= 0 || k < ticks) && !c.finished(); ++k) {
     const auto t0 = Clock::now();
     const compose::TickRecord& r = c.Answer();
@@ -39,17 +39,16 @@ CompositionResult BenchComposition(const std::string& repo_dir, int64_t ticks) {
     every.push_back(Us(t1 - t0));
     if (r.ff_status.active) crossing.push_back(every.back());
     c.Advance();
-    if (k % 16 == 0) {
-      const auto a = Clock::now();
-      const auto b = Clock::now();
-      overhead.push_back(Us(b - a));
-    }
+    // The clock's own cost: the same two reads around nothing.
+    const auto a = Clock::now();
+    const auto b = Clock::now();
+    empty.push_back(Us(b - a));
   }
   CompositionResult out;
   out.ticks = static_cast<int64_t>(every.size());
   out.stage_us = Summarize(std::move(every));
   out.stage_crossing_us = Summarize(std::move(crossing));
-  out.clock_overhead_us = Median(std::move(overhead));
+  out.empty_us = Summarize(std::move(empty));
   return out;
 }
 

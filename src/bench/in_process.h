@@ -16,7 +16,8 @@ struct CompositionResult {
   Summary stage_us;           // every tick
   Summary stage_crossing_us;  // ticks with the feedforward on a profile
   int64_t ticks = 0;
-  double clock_overhead_us = 0.0;  // median cost of one clock read pair (included above)
+  // Two clock reads around nothing, once per tick: the clock's own cost (included above).
+  Summary empty_us;
 };
 CompositionResult BenchComposition(const std::string& repo_dir, int64_t ticks);
 

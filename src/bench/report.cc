@@ -170,7 +170,7 @@ std::string ToJson(const Figures& f) {
                               .Number("ticks", static_cast<double>(c.ticks))
                               .Add("stages", SummaryJson(c.stage_us, "us", 4))
                               .Add("stages_on_profile", SummaryJson(c.stage_crossing_us, "us", 4))
-                              .Number("clock_overhead_us", c.clock_overhead_us)
+                              .Add("empty_timing", SummaryJson(c.empty_us, "us", 4))
                               .Number("target_p50_us_max", 10.0)
                               .Render(2));
   root.Add("simulator", Object()
@@ -258,6 +258,9 @@ std::string ToTable(const Figures& f) {
                 "(%lld ticks; on a profile p50 %.2f, p99 %.2f)\n",
                 c.stage_us.p50, c.stage_us.p90, c.stage_us.p99, c.stage_us.max,
                 static_cast<long long>(c.ticks), c.stage_crossing_us.p50, c.stage_crossing_us.p99);
+  o << line;
+  std::snprintf(line, sizeof(line), "  clock reads around nothing: p50 %.2f, p99 %.2f, max %.0f\n",
+                c.empty_us.p50, c.empty_us.p99, c.empty_us.max);
   o << line;
   std::snprintf(line, sizeof(line),
                 "simulator physics at %.0f Hz: %.0fx real time by CPU time, %.0fx by wall clock\n",
