@@ -1,7 +1,7 @@
-# Calibration tool (see calib/README.md).
-file(GLOB OCC_SIM_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${OCC_SIM_SUBDIRS})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# Calibration tool (calib/README.md): motor constants from recorded runs, with Ceres.
+find_package(Ceres REQUIRED)
+occ_library(occ_calib
+  SOURCES run_data.cc motor_fit.cc calibration_file.cc
+  DEPS occ_common occ_lcmtypes Ceres::ceres)
+target_include_directories(occ_calib PUBLIC ${PROJECT_SOURCE_DIR})
+occ_executable(occ_calibrate SOURCES main.cc DEPS occ_calib CLI11::CLI11)

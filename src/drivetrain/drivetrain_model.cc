@@ -52,6 +52,11 @@ DrivetrainModel ReadCalibration(const ConfigReader& c, const DrivetrainModel& no
     }
     model.motors[i] = ReadMotor(motors[i], nominal.motors[i], nominal.gear_ratio);
   }
+  // The calibration tool's other sections: its inputs, the fit statistics (calib/README.md)
+  // and the feedback node's gains.
+  c.Has("source");
+  c.Has("fit");
+  c.Has("feedback");
   c.Finish();
   return model;
 }

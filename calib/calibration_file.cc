@@ -1,0 +1,119 @@
+#include "calib/calibration_file.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace occ::calib {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string CalibrationYaml(const CalibrationInputs& in, const RobotConfig& nominal,
+                            const MotorFitResult& motors) {
+  std::ostringstream y;
+  y << "# Calibration written by ./occ calibrate (calib/README.md). The drivetrain manager reads\n"
+       "# `motors:` (--calibration FILE); `fit:` holds every estimate with its standard\n"
+       "# deviation, and why a constant was not fitted.\n";
+  y << "source:\n  robot: " << Quote(in.robot_file) << "\n  logs:\n";
+  for (const std::string& l : in.logs) y << "    - " << Quote(l) << "\n";
+  if (!in.damaged.empty()) {
+    y << "  damaged:\n";
+    for (const std::string& d : in.damaged) y << "    - " << Quote(d) << "\n";
+  }
+  y << "motors:\n";
+  for (const MotorFit& m : motors.motors) {
+    y << "  - name: " << m.name << "\n";
+    y << "    sign: " << (nominal.motor_sign[m.motor] > 0 ? 1 : -1) << "\n";
+    y << "    torque_constant_nm_a: " << Num(m.torque_constant.value) << "\n";
+    y << "    gear_efficiency: " << Num(nominal.gear_efficiency)
+      << "  # robot file: flat-ground runs cannot separate it from k_t\n";
+  }
+  y << "fit:\n";
+  for (const MotorFit& m : motors.motors) {
+    y << "  " << m.name << ":\n";
+    for (const Estimate* e : m.All()) {
+      y << "    " << e->key << ": {value: " << Num(e->value) << ", sigma: " << Num(e->sigma)
+        << ", nominal: " << Num(e->nominal) << ", fitted: " << (e->fitted ? "true" : "false");
+      if (!e->note.empty()) y << ", note: " << Quote(e->note);
+      y << "}\n";
+    }
+    y << "    k_rpm_per_v: {value: " << Num(m.k_rpm_per_v) << ", sigma: " << Num(m.k_rpm_sigma)
+      << "}\n";
+    y << "    residual_rms_a: {electrical: " << Num(m.electrical_rms_a)
+      << ", mechanical: " << Num(m.mechanical_rms_a) << "}\n";
+    y << "    data: {electrical_samples: " << m.electrical_samples
+      << ", mechanical_windows: " << m.mechanical_windows << ", steady_ticks: " << m.steady_ticks
+      << ", ramp_ticks: " << m.ramp_ticks << ", step_ticks: " << m.step_ticks << "}\n";
+  }
+  return y.str();
+}
+
+std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult& motors) {
+  std::ostringstream r;
+  r << "# Calibration report\n\nRobot file: `" << in.robot_file << "`. Logs:\n\n";
+  for (const std::string& l : in.logs) r << "- `" << l << "`\n";
+  for (const std::string& d : in.damaged) r << "- damaged, used up to the damage: " << d << "\n";
+  r << "\nModels (calib/README.md): electrical `V = R i + k_e w` per tick; mechanical "
+       "`k_t i = J a + b w + tau_c w/(|w|+w_s)` per 50 ms window on one side of zero speed. "
+       "Values ± one standard deviation (covariance of the robust fit, weighted by each "
+       "residual kind's RMS).\n\n";
+  for (const MotorFit& m : motors.motors) {
+    r << "## Motor " << m.name << "\n\n| constant | value | ± sigma | robot file | note |\n"
+      << "|---|---|---|---|---|\n";
+    for (const Estimate* e : m.All()) {
+      r << "| " << e->key << " | " << (e->fitted ? Num(e->value) : "—") << " | "
+        << (e->fitted ? Num(e->sigma) : "—") << " | " << Num(e->nominal) << " | " << e->note
+        << " |\n";
+    }
+    r << "| k_rpm (rpm/V) | " << Num(m.k_rpm_per_v) << " | " << Num(m.k_rpm_sigma)
+      << " | | 60/(2π k_e) |\n\n";
+    r << "Data: " << m.electrical_samples << " electrical samples, " << m.mechanical_windows
+      << " mechanical windows (" << m.steady_ticks << " steady, " << m.ramp_ticks << " ramp, "
+      << m.step_ticks << " step ticks). Residual RMS: " << Num(m.electrical_rms_a * 1e3)
+      << " mA electrical, " << Num(m.mechanical_rms_a * 1e3) << " mA mechanical; " << m.iterations
+      << " solver iterations, " << Num(m.solve_s) << " s.\n\n";
+  }
+  r << "## Measured against predicted\n\n"
+       "![current](calibration_current.png)\n\n![speed](calibration_speed.png)\n\n"
+       "![friction](calibration_friction.png)\n\n"
+       "Series: `calibration_electrical.csv`, `calibration_mechanical.csv`.\n";
+  return r.str();
+}
+
+std::string ElectricalCsv(const MotorFitResult& motors) {
+  std::ostringstream c;
+  c << "t_s,motor,current_a,current_pred_a,speed_rad_s,speed_pred_rad_s\n";
+  for (const ElectricalRow& e : motors.electrical) {
+    c << Num(e.t_s) << "," << e.motor << "," << Num(e.current_a) << "," << Num(e.current_pred_a)
+      << "," << Num(e.speed_rad_s) << "," << Num(e.speed_pred_rad_s) << "\n";
+  }
+  return c.str();
+}
+
+std::string MechanicalCsv(const MotorFitResult& motors) {
+  std::ostringstream c;
+  c << "t_s,motor,speed_rad_s,accel_rad_s2,current_a,current_pred_a\n";
+  for (const MechanicalRow& m : motors.mechanical) {
+    c << Num(m.t_s) << "," << m.motor << "," << Num(m.speed_rad_s) << "," << Num(m.accel_rad_s2)
+      << "," << Num(m.current_a) << "," << Num(m.current_pred_a) << "\n";
+  }
+  return c.str();
+}
+
+}  // namespace occ::calib

@@ -1,0 +1,33 @@
+// The calibration tool's outputs: the calibration YAML that the drivetrain manager and
+// the feedback node load (--calibration FILE), the markdown report and the CSV series
+// behind its plots (calib/README.md shows the file format).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/motor_fit.h"
+#include "calib/run_data.h"
+#include "common/robot_config.h"
+
+namespace occ::calib {
+
+struct CalibrationInputs {
+  std::vector<std::string> logs;
+  std::vector<std::string> damaged;  // "file: reason" for logs cut by --skip-bad
+  std::string robot_file;
+};
+
+// The YAML text: `motors:` in the drivetrain's calibration format, `fit:` with every
+// estimate, its standard deviation and its note.
+std::string CalibrationYaml(const CalibrationInputs& in, const RobotConfig& nominal,
+                            const MotorFitResult& motors);
+
+// Markdown: inputs, a table per motor (value, sigma, nominal, note), residuals and the
+// plots (written next to it by calib/plot_calibration.py).
+std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult& motors);
+
+std::string ElectricalCsv(const MotorFitResult& motors);
+std::string MechanicalCsv(const MotorFitResult& motors);
+
+}  // namespace occ::calib

@@ -1,0 +1,100 @@
+// occ_calibrate: motor constants from recorded runs (calib/README.md).
+//
+//   LOG... (OCC_MOTOR_STATE) --> per-motor Ceres fits --> calibration YAML (drivetrain
+//   --calibration), markdown report, CSV series for the plots
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "calib/calibration_file.h"
+#include "calib/motor_fit.h"
+#include "calib/run_data.h"
+#include "common/config.h"
+#include "common/lcm_log.h"
+
+namespace {
+
+void Write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Fits each motor's resistance, back-EMF and torque constant, friction and inertia from "
+      "recorded runs (lcm-logger logs with OCC_MOTOR_STATE; the calibration mission "
+      "config/missions/calibration.yaml gives a good one). Writes the calibration YAML that "
+      "occ_drivetrain --calibration reads, a markdown report and the CSV series of its plots."};
+  std::vector<std::string> logs;
+  std::string out = "out/calibration/calibration.yaml", robot_file = "config/robot.yaml";
+  bool skip_bad = false, quiet = false;
+  occ::calib::MotorFitOptions options;
+  app.add_option("logs", logs, "LCM log files")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out, "calibration YAML to write (report and CSV files beside it)");
+  app.add_option("--robot", robot_file, "robot file: start values, bounds, current noise")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--skip-bad", skip_bad,
+               "use a damaged log up to its damage (and say so) instead of stopping");
+  app.add_flag("--fit-inertia", options.fit_inertia,
+               "fit the effective inertia too (biased on flat-ground runs, calib/README.md)");
+  app.add_flag("--quiet", quiet, "no progress lines while solving");
+  app.add_option("--min-speed-rad-s", options.min_speed_rad_s,
+                 "mechanical windows stay above this motor speed")
+      ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--max-samples", options.max_electrical_samples,
+                 "electrical samples per motor (evenly strided beyond)")
+      ->check(CLI::Range(100, 100000000));
+  CLI11_PARSE(app, argc, argv);
+  options.progress = !quiet;
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
+    occ::calib::CalibrationInputs inputs;
+    inputs.robot_file = robot_file;
+    std::vector<occ::calib::RunData> runs;
+    for (const std::string& log : logs) {
+      runs.push_back(occ::calib::ReadRun(log, {skip_bad}));
+      inputs.logs.push_back(log);
+      if (!runs.back().damage.empty()) {
+        std::cerr << "occ_calibrate: warning: " << runs.back().damage
+                  << " (events before it are used: --skip-bad)\n";
+        inputs.damaged.push_back(runs.back().damage);
+      }
+      if (!quiet) {
+        std::fprintf(stderr, "[calibrate] %s: %zu motor ticks\n", log.c_str(),
+                     runs.back().motor.size());
+      }
+    }
+    const occ::calib::MotorFitResult fit = occ::calib::FitMotors(runs, robot, options);
+    const std::filesystem::path yaml(out);
+    const std::filesystem::path dir = yaml.has_parent_path() ? yaml.parent_path() : ".";
+    std::filesystem::create_directories(dir);
+    Write(yaml, occ::calib::CalibrationYaml(inputs, robot, fit));
+    Write(dir / "calibration.md", occ::calib::ReportMarkdown(inputs, fit));
+    Write(dir / "calibration_electrical.csv", occ::calib::ElectricalCsv(fit));
+    Write(dir / "calibration_mechanical.csv", occ::calib::MechanicalCsv(fit));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const occ::calib::MotorFit& m : fit.motors) {
+      std::printf(
+          "%s: R %.4g ohm  k_e %.5g V s/rad  b %.3g N m s/rad  tau_c %.3g N m  J %.3g kg m^2\n",
+          m.name.c_str(), m.resistance.value, m.back_emf.value, m.viscous.value, m.coulomb.value,
+          m.inertia.value);
+      for (const occ::calib::Estimate* e : m.All()) {
+        if (!e->fitted) std::printf("  %s %s\n", e->key.c_str(), e->note.c_str());
+      }
+    }
+    std::printf("wrote %s (report %s) in %.2f s\n", yaml.c_str(), (dir / "calibration.md").c_str(),
+                seconds);
+  } catch (const std::exception& e) {
+    std::cerr << "occ_calibrate: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,470 @@
+#include "calib/motor_fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <thread>
+
+#include "common/motor_status.h"
+
+namespace occ::calib {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const char* const kNames[kNumWheels] = {"FL", "FR", "RR", "RL"};
+
+// Excitation a constant needs before it is fitted (calib/README.md explains each).
+constexpr double kMinSpeedSpanRadS = 200.0;  // back-EMF; friction (viscous vs Coulomb)
+constexpr double kMinCurrentStdA = 0.02;     // resistance
+constexpr double kMinAccelRadS2 = 30.0;      // inertia: windows accelerating at least this
+constexpr size_t kMinWindows = 20;
+constexpr size_t kMinAccelWindows = 20;
+constexpr double kSteadyAccelRadS2 = 30.0;  // segment kinds, by window acceleration
+constexpr double kRampAccelRadS2 = 400.0;
+
+struct Sample {
+  double t_s, voltage_v, current_a, speed_rad_s;
+  double fight_nm;  // load from the other wheels through the springs (README), motor side
+};
+struct Window {
+  double t_s, mean_current_a, mean_speed_rad_s, mean_shape, accel_rad_s2, mean_fight_nm;
+};
+
+bool Usable(const occ::motor_state_t& m, int i) {
+  const int32_t bad = motor_status::kFault | motor_status::kHeartbeatLost | motor_status::kNoData |
+                      motor_status::kNotReady | motor_status::kBusError;
+  return (m.status[i] & motor_status::kOperationEnabled) != 0 && (m.status[i] & bad) == 0 &&
+         std::isfinite(m.position_rad[i]) && std::isfinite(m.current_a[i]) &&
+         std::isfinite(m.voltage_v[i]);
+}
+
+// Samples and windows of motor i over every run. A sample needs its neighbours (central
+// difference); a window needs W + 1 consecutive samples on one side of zero, above the
+// minimum speed.
+void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
+             const RobotConfig& robot, std::vector<Sample>* samples, std::vector<Window>* windows) {
+  const double smoothing = robot.motor.coulomb_smoothing_rad_s;
+  const double gear = robot.gear_ratio;
+  // Motor-side torque per wheel radian of wind-up difference.
+  const double fight_gain = robot.drivetrain_stiffness_nm_rad / (gear * robot.gear_efficiency);
+  for (const RunData& run : runs) {
+    const auto& m = run.motor;
+    const occ::motor_state_t& first = m.front();
+    std::vector<Sample> seg;  // consecutive samples of the current stretch
+    auto flush = [&]() {
+      samples->insert(samples->end(), seg.begin(), seg.end());
+      const int w = o.window_ticks;
+      for (size_t k0 = 0; k0 + w < seg.size(); k0 += w) {
+        const Sample& a = seg[k0];
+        const Sample& b = seg[k0 + w];
+        bool ok = true;
+        for (int k = 0; k <= w && ok; ++k) {
+          const double v = seg[k0 + k].speed_rad_s;
+          ok = std::abs(v) >= o.min_speed_rad_s && (v > 0) == (a.speed_rad_s > 0);
+        }
+        if (!ok) continue;
+        Window win{};
+        // Trapezoid means over the window's samples; the mean of central differences is
+        // the position difference over the window, up to half a tick at each end.
+        double sum_i = 0.0, sum_s = 0.0, sum_w = 0.0, sum_f = 0.0;
+        for (int k = 0; k <= w; ++k) {
+          const double weight = (k == 0 || k == w) ? 0.5 : 1.0;  // trapezoid
+          const Sample& s = seg[k0 + k];
+          sum_i += weight * s.current_a;
+          sum_w += weight * s.speed_rad_s;
+          sum_f += weight * s.fight_nm;
+          sum_s += weight * s.speed_rad_s / (std::abs(s.speed_rad_s) + smoothing);
+        }
+        const double span = b.t_s - a.t_s;
+        win.t_s = 0.5 * (a.t_s + b.t_s);
+        win.mean_current_a = sum_i / w;
+        win.mean_shape = sum_s / w;
+        win.mean_speed_rad_s = sum_w / w;
+        win.mean_fight_nm = sum_f / w;
+        win.accel_rad_s2 = (b.speed_rad_s - a.speed_rad_s) / span;
+        if (std::abs(win.accel_rad_s2) > o.max_accel_rad_s2) continue;
+        windows->push_back(win);
+      }
+      seg.clear();
+    };
+    for (size_t k = 1; k + 1 < m.size(); ++k) {
+      const bool consecutive = m[k - 1].seq + 1 == m[k].seq && m[k].seq + 1 == m[k + 1].seq;
+      const double dt = (m[k + 1].utime - m[k - 1].utime) * 1e-6;
+      if (!consecutive || !(dt > 0.0) || !Usable(m[k - 1], i) || !Usable(m[k], i) ||
+          !Usable(m[k + 1], i)) {
+        flush();
+        continue;
+      }
+      // Every wheel of the rigid body rolls the same distance on a straight run, so a
+      // wheel's encoder travel beyond the mean of the four is its spring's extra wind-up.
+      double travel[kNumWheels], mean_travel = 0.0;
+      for (int j = 0; j < kNumWheels; ++j) {
+        travel[j] = robot.motor_sign[j] * (m[k].position_rad[j] - first.position_rad[j]) / gear;
+        mean_travel += travel[j] / kNumWheels;
+      }
+      const double fight = robot.motor_sign[i] * fight_gain * (travel[i] - mean_travel);
+      seg.push_back({m[k].utime * 1e-6, m[k].voltage_v[i], m[k].current_a[i],
+                     (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt,
+                     std::isfinite(fight) ? fight : 0.0});
+    }
+    flush();
+  }
+}
+
+class Progress : public ceres::IterationCallback {
+ public:
+  Progress(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (enabled_) {
+      std::fprintf(stderr, "[calibrate] %s: iteration %d, cost %.6g, change %.3g\n", label_.c_str(),
+                   s.iteration, s.cost, s.cost_change);
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::string label_;
+  bool enabled_;
+};
+
+double Rms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / v.size());
+}
+
+// Integrated autocorrelation time of a residual series (Sokal's automatic window): the
+// factor by which correlated residuals shrink the effective number of samples. The
+// covariance assumes independent residuals; sigmas are scaled by its square root.
+double AutocorrelationTime(const std::vector<double>& r) {
+  const size_t n = r.size();
+  if (n < 20) return 1.0;
+  double mean = 0.0;
+  for (double x : r) mean += x / n;
+  double c0 = 0.0;
+  for (double x : r) c0 += (x - mean) * (x - mean);
+  if (!(c0 > 0.0)) return 1.0;
+  double tau = 1.0;
+  const size_t max_lag = std::min<size_t>(n / 4, 2000);
+  for (size_t lag = 1; lag <= max_lag; ++lag) {
+    double c = 0.0;
+    for (size_t k = 0; k + lag < n; ++k) c += (r[k] - mean) * (r[k + lag] - mean);
+    tau += 2.0 * c / c0;
+    if (lag >= 5.0 * tau) break;
+  }
+  return std::max(1.0, tau);
+}
+
+double StdDev(const std::vector<Sample>& s, double Sample::*field) {
+  if (s.size() < 2) return 0.0;
+  double mean = 0.0;
+  for (const Sample& x : s) mean += x.*field;
+  mean /= s.size();
+  double var = 0.0;
+  for (const Sample& x : s) var += (x.*field - mean) * (x.*field - mean);
+  return std::sqrt(var / (s.size() - 1));
+}
+
+std::string Fmt(const char* format, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b);
+  return buf;
+}
+
+MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector<Window>& windows,
+                const RobotConfig& nominal, const MotorFitOptions& o,
+                std::vector<ElectricalRow>* erows, std::vector<MechanicalRow>* mrows) {
+  const auto start = std::chrono::steady_clock::now();
+  MotorFit fit;
+  fit.motor = i;
+  fit.name = kNames[i];
+  const MotorParams& nm = nominal.motor;
+  fit.resistance = {"resistance_ohm", nm.resistance_ohm, 0, nm.resistance_ohm, false, ""};
+  fit.back_emf = {"back_emf_v_s_rad", nm.back_emf_v_s_rad, 0, nm.back_emf_v_s_rad, false, ""};
+  fit.torque_constant = {
+      "torque_constant_nm_a", nm.torque_constant_nm_a, 0, nm.torque_constant_nm_a, false, ""};
+  fit.viscous = {"viscous_friction_nm_s_rad",
+                 nm.viscous_friction_nm_s_rad,
+                 0,
+                 nm.viscous_friction_nm_s_rad,
+                 false,
+                 ""};
+  // Effective values at the motor on flat ground (README): the nominal start adds the
+  // rolling resistance and the robot's mass reflected through the gear.
+  const double gear = nominal.gear_ratio, eta = nominal.gear_efficiency;
+  const double r = nominal.geometry.wheel_radius_m;
+  const double wheel_normal = nominal.magnet_force_n + nominal.mass_kg * 9.81 / kNumWheels;
+  const double rolling = nominal.rolling_resistance * wheel_normal * r / (gear * eta);
+  const double robot_inertia = nominal.mass_kg / kNumWheels * r * r / (gear * gear * eta);
+  fit.coulomb = {"coulomb_friction_nm",
+                 nm.coulomb_friction_nm + rolling,
+                 0,
+                 nm.coulomb_friction_nm + rolling,
+                 false,
+                 ""};
+  fit.inertia = {"inertia_kg_m2",
+                 nm.rotor_inertia_kg_m2 + robot_inertia,
+                 0,
+                 nm.rotor_inertia_kg_m2 + robot_inertia,
+                 false,
+                 ""};
+  fit.inductance = {"inductance_h", nm.inductance_h, 0, nm.inductance_h, false, ""};
+
+  // Evenly strided electrical samples beyond the cap (their information is far beyond
+  // what the 2 % targets need; the cap bounds the solve time).
+  std::vector<Sample> samples;
+  const size_t stride = std::max<size_t>(
+      1, (all_samples.size() + o.max_electrical_samples - 1) / o.max_electrical_samples);
+  for (size_t k = 0; k < all_samples.size(); k += stride) samples.push_back(all_samples[k]);
+  fit.electrical_samples = samples.size();
+  fit.mechanical_windows = windows.size();
+  for (const Window& w : windows) {
+    const double a = std::abs(w.accel_rad_s2);
+    size_t& bucket = a < kSteadyAccelRadS2 ? fit.steady_ticks
+                     : a < kRampAccelRadS2 ? fit.ramp_ticks
+                                           : fit.step_ticks;
+    bucket += o.window_ticks;
+  }
+
+  // Excitation.
+  double w_min = 1e300, w_max = -1e300;
+  for (const Sample& s : samples)
+    w_min = std::min(w_min, s.speed_rad_s), w_max = std::max(w_max, s.speed_rad_s);
+  const double speed_span = samples.empty() ? 0.0 : w_max - w_min;
+  const double current_std = StdDev(samples, &Sample::current_a);
+  double wabs_min = 1e300, wabs_max = 0.0;
+  size_t accel_windows = 0;
+  for (const Window& w : windows) {
+    wabs_min = std::min(wabs_min, std::abs(w.mean_speed_rad_s));
+    wabs_max = std::max(wabs_max, std::abs(w.mean_speed_rad_s));
+    if (std::abs(w.accel_rad_s2) >= kMinAccelRadS2) ++accel_windows;
+  }
+  const double window_span = windows.empty() ? 0.0 : wabs_max - wabs_min;
+  const bool fit_ke = samples.size() >= 100 && speed_span >= kMinSpeedSpanRadS;
+  const bool fit_r = samples.size() >= 100 && current_std >= kMinCurrentStdA;
+  const bool fit_friction =
+      fit_ke && windows.size() >= kMinWindows && window_span >= kMinSpeedSpanRadS;
+  // The inertia is excited by the mission's speed changes, but on the ground the fit
+  // misses it by 13-43 % in simulation (calib/README.md, open issue): kept at the robot
+  // file's value unless asked for.
+  const bool fit_j = o.fit_inertia && fit_friction && accel_windows >= kMinAccelWindows;
+  if (!fit_ke) {
+    fit.back_emf.note =
+        Fmt("not fitted: speed spans %.0f rad/s, needs >= %.0f rad/s (two speed levels; one "
+            "speed cannot tell the back-EMF from a voltage offset)",
+            speed_span, kMinSpeedSpanRadS);
+  }
+  if (!fit_r) {
+    fit.resistance.note = Fmt("not fitted: current standard deviation %.4f A, needs >= %.3f A",
+                              current_std, kMinCurrentStdA);
+  }
+  if (!fit_friction) {
+    const std::string why =
+        !fit_ke
+            ? std::string("not fitted: needs k_e (torque = k_t i, k_t = k_e)")
+            : Fmt("not fitted: %.0f windows above the minimum speed spanning %.0f rad/s; needs "
+                  ">= 20 windows over >= 200 rad/s (one speed cannot split viscous from Coulomb)",
+                  double(windows.size()), window_span);
+    fit.viscous.note = fit.coulomb.note = why;
+  }
+  if (!o.fit_inertia) {
+    fit.inertia.note =
+        "not fitted: on the ground the windows identify it only to 13-43 % in "
+        "simulation (--fit-inertia fits it anyway); the robot file's rotor plus "
+        "the robot's mass share through the gear";
+  } else if (!fit_j) {
+    fit.inertia.note =
+        Fmt("not fitted: %.0f windows accelerating >= %.0f rad/s^2, needs >= 20 (speed steps)",
+            double(accel_windows), kMinAccelRadS2);
+  }
+  const double tick_s = samples.size() > 1 ? (samples[1].t_s - samples[0].t_s) / stride : 0.002;
+  fit.inductance.note =
+      Fmt("not fitted: the electrical time constant L/R = %.0f us is far below the "
+          "%.1f ms tick, so the current has settled at every sample",
+          nm.inductance_h / nm.resistance_ohm * 1e6, tick_s * 1e3);
+
+  // Scaled parameters (motor_fit.h).
+  double p_r = fit.resistance.value, p_ke = fit.back_emf.value * 1e3;
+  double p_b = fit.viscous.value * 1e6, p_tc = fit.coulomb.value * 1e3,
+         p_j = fit.inertia.value * 1e7;
+  double sigma_e = nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005;
+  double sigma_m = sigma_e / std::sqrt(double(o.window_ticks));
+  ceres::Solver::Summary summary;
+  std::vector<double> e_res, m_res;
+  for (int pass = 0; pass < 2; ++pass) {
+    ceres::Problem problem;
+    for (const Sample& s : samples) {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ElectricalResidual, 1, 1, 1>(
+              new ElectricalResidual{s.voltage_v, s.current_a, s.speed_rad_s, 1.0 / sigma_e}),
+          new ceres::HuberLoss(o.huber_sigmas), &p_r, &p_ke);
+    }
+    if (fit_friction) {
+      for (const Window& w : windows) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<MechanicalResidual, 1, 1, 1, 1, 1>(
+                new MechanicalResidual{w.mean_current_a, w.mean_speed_rad_s, w.mean_shape,
+                                       w.accel_rad_s2, w.mean_fight_nm, 1.0 / sigma_m}),
+            new ceres::HuberLoss(o.huber_sigmas), &p_ke, &p_b, &p_tc, &p_j);
+      }
+    }
+    if (samples.empty()) break;
+    // Physical bounds: positive constants within two decades of the robot file's.
+    auto bound = [&](double* p, double lo, double hi) {
+      if (!problem.HasParameterBlock(p)) return;
+      problem.SetParameterLowerBound(p, 0, lo);
+      problem.SetParameterUpperBound(p, 0, hi);
+    };
+    bound(&p_r, fit.resistance.nominal * 0.01, fit.resistance.nominal * 100);
+    bound(&p_ke, fit.back_emf.nominal * 10, fit.back_emf.nominal * 1e5);
+    bound(&p_b, 0.0, fit.viscous.nominal * 1e8);
+    bound(&p_tc, 0.0, fit.coulomb.nominal * 1e5);
+    bound(&p_j, fit.inertia.nominal * 1e5, fit.inertia.nominal * 1e9);
+    if (!fit_r) problem.SetParameterBlockConstant(&p_r);
+    if (!fit_ke) problem.SetParameterBlockConstant(&p_ke);
+    if (fit_friction && !fit_j) problem.SetParameterBlockConstant(&p_j);
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-10;
+    options.parameter_tolerance = 1e-10;
+    Progress progress(std::string(kNames[i]) + " pass " + std::to_string(pass + 1), o.progress);
+    options.callbacks.push_back(&progress);
+    ceres::Solve(options, &problem, &summary);
+    fit.iterations += static_cast<int>(summary.iterations.size());
+
+    // Residual RMS per kind (unscaled, amperes); the second pass weights with them, so the
+    // covariance below is in the data's own noise.
+    e_res.clear();
+    m_res.clear();
+    const double ke = p_ke * 1e-3;
+    for (const Sample& s : samples)
+      e_res.push_back(s.current_a - (s.voltage_v - ke * s.speed_rad_s) / p_r);
+    if (fit_friction) {
+      for (const Window& w : windows) {
+        const double torque = p_j * 1e-7 * w.accel_rad_s2 + p_b * 1e-6 * w.mean_speed_rad_s +
+                              p_tc * 1e-3 * w.mean_shape + w.mean_fight_nm;
+        m_res.push_back(w.mean_current_a - torque / ke);
+      }
+    }
+    if (!e_res.empty()) sigma_e = std::max(1e-6, Rms(e_res));
+    if (!m_res.empty()) sigma_m = std::max(1e-7, Rms(m_res));
+    if (pass == 1) {
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      ceres::Covariance cov(co);
+      std::vector<std::pair<const double*, const double*>> blocks;
+      std::vector<double*> vars;
+      for (double* p : {&p_r, &p_ke, &p_b, &p_tc, &p_j}) {
+        if (problem.HasParameterBlock(p) && !problem.IsParameterBlockConstant(p)) {
+          blocks.push_back({p, p});
+          vars.push_back(p);
+        }
+      }
+      if (!blocks.empty() && cov.Compute(blocks, &problem)) {
+        auto sd = [&](double* p, double scale) {
+          if (std::find(vars.begin(), vars.end(), p) == vars.end()) return 0.0;
+          double c = 0.0;
+          cov.GetCovarianceBlock(p, p, &c);
+          return std::sqrt(std::max(0.0, c)) * scale;
+        };
+        const double e_scale = std::sqrt(AutocorrelationTime(e_res));
+        const double m_scale = std::sqrt(AutocorrelationTime(m_res));
+        fit.resistance.sigma = sd(&p_r, 1.0) * e_scale;
+        fit.back_emf.sigma = sd(&p_ke, 1e-3) * e_scale;
+        fit.viscous.sigma = sd(&p_b, 1e-6) * m_scale;
+        fit.coulomb.sigma = sd(&p_tc, 1e-3) * m_scale;
+        fit.inertia.sigma = sd(&p_j, 1e-7) * m_scale;
+      }
+    }
+  }
+  fit.electrical_rms_a = Rms(e_res);
+  fit.mechanical_rms_a = Rms(m_res);
+  fit.resistance.fitted = fit_r;
+  fit.back_emf.fitted = fit_ke;
+  fit.viscous.fitted = fit.coulomb.fitted = fit_friction;
+  fit.inertia.fitted = fit_j;
+  if (fit_r) fit.resistance.value = p_r;
+  if (fit_ke) fit.back_emf.value = p_ke * 1e-3;
+  if (fit_friction) fit.viscous.value = p_b * 1e-6, fit.coulomb.value = p_tc * 1e-3;
+  if (fit_j) fit.inertia.value = p_j * 1e-7;
+  fit.torque_constant.value = fit.back_emf.value;
+  fit.torque_constant.sigma = fit.back_emf.sigma;
+  fit.torque_constant.fitted = fit_ke;
+  fit.torque_constant.note = fit_ke
+                                 ? "= k_e (SI units, power balance of the DC motor; the logs hold "
+                                   "no independent torque reference)"
+                                 : "not fitted: tied to k_e";
+  if (fit_friction) {
+    fit.coulomb.note =
+        "effective at the motor: motor and gear friction plus the wheels' rolling "
+        "resistance on flat ground";
+  }
+  if (fit_j)
+    fit.inertia.note = "effective at the motor: rotor plus the robot's mass share through the gear";
+  fit.k_rpm_per_v = 60.0 / (2.0 * kPi * fit.back_emf.value);
+  fit.k_rpm_sigma = fit.k_rpm_per_v * fit.back_emf.sigma / fit.back_emf.value;
+
+  // Predictions for the report (at most ~4000 electrical rows per motor).
+  const double ke = fit.back_emf.value, rr = fit.resistance.value;
+  const size_t plot_stride = std::max<size_t>(1, samples.size() / 4000);
+  for (size_t k = 0; k < samples.size(); k += plot_stride) {
+    const Sample& s = samples[k];
+    erows->push_back({s.t_s, i, s.current_a, (s.voltage_v - ke * s.speed_rad_s) / rr, s.speed_rad_s,
+                      (s.voltage_v - rr * s.current_a) / ke});
+  }
+  for (const Window& w : windows) {
+    const double torque = fit.inertia.value * w.accel_rad_s2 +
+                          fit.viscous.value * w.mean_speed_rad_s +
+                          fit.coulomb.value * w.mean_shape + w.mean_fight_nm;
+    mrows->push_back({w.t_s, i, w.mean_speed_rad_s, w.accel_rad_s2, w.mean_current_a, torque / ke});
+  }
+  fit.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return fit;
+}
+
+}  // namespace
+
+MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& nominal,
+                         const MotorFitOptions& options) {
+  MotorFitResult result;
+  result.motors.resize(kNumWheels);
+  std::vector<ElectricalRow> erows[kNumWheels];
+  std::vector<MechanicalRow> mrows[kNumWheels];
+  std::vector<std::thread> threads;
+  std::string errors[kNumWheels];
+  for (int i = 0; i < kNumWheels; ++i) {
+    threads.emplace_back([&, i]() {
+      try {
+        std::vector<Sample> samples;
+        std::vector<Window> windows;
+        Extract(runs, i, options, nominal, &samples, &windows);
+        if (samples.empty()) {
+          errors[i] = std::string("motor ") + kNames[i] +
+                      ": no usable ticks (drive enabled, no fault, consecutive seqs) in any log";
+          return;
+        }
+        result.motors[i] = FitOne(i, samples, windows, nominal, options, &erows[i], &mrows[i]);
+      } catch (const std::exception& e) {
+        errors[i] = std::string("motor ") + kNames[i] + ": " + e.what();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw std::runtime_error(e);
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    result.electrical.insert(result.electrical.end(), erows[i].begin(), erows[i].end());
+    result.mechanical.insert(result.mechanical.end(), mrows[i].begin(), mrows[i].end());
+  }
+  return result;
+}
+
+}  // namespace occ::calib

@@ -1,0 +1,104 @@
+// Identification of the four motors from recorded ticks (calib/README.md for the models,
+// the excitation rules and the identifiability of each constant).
+//
+//   motor_state_t ticks --> per motor: samples (V, i, w from central position differences)
+//   and 50 ms windows on one side of zero speed (mean i, mean w, acceleration)
+//   --> one Ceres problem per motor: electrical residuals  i - (V - k_e w) / R
+//                                    mechanical residuals  i - (J a + b w + tau_c s(w)) / k_t
+//   --> estimates with standard deviations (covariance), residual RMS, predictions
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "calib/run_data.h"
+#include "common/robot_config.h"
+
+namespace occ::calib {
+
+// One identified constant. `sigma` is one standard deviation; a constant that is not
+// fitted keeps the robot file's value and says why in `note`.
+struct Estimate {
+  std::string key;  // name in the calibration file, e.g. "resistance_ohm"
+  double value = 0.0, sigma = 0.0, nominal = 0.0;
+  bool fitted = false;
+  std::string note;
+};
+
+struct MotorFitOptions {
+  double min_speed_rad_s = 150.0;         // mechanical windows stay above this |w|
+  int window_ticks = 25;                  // ticks per mechanical window (50 ms at 500 Hz)
+  double max_accel_rad_s2 = 300.0;        // quasi-static windows only (README: step transients)
+  size_t max_electrical_samples = 40000;  // per motor; evenly strided beyond this
+  double huber_sigmas = 3.0;              // robust loss: quadratic within 3 sigma
+  bool fit_inertia = false;               // README: biased on the ground, off by default
+  bool progress = true;                   // a progress line per solver iteration (stderr)
+};
+
+struct MotorFit {
+  int motor = 0;
+  std::string name;  // FL, FR, RR, RL
+  Estimate resistance, back_emf, torque_constant, viscous, coulomb, inertia, inductance;
+  double k_rpm_per_v = 0.0, k_rpm_sigma = 0.0;  // 60 / (2 pi k_e), the thesis' speed constant
+  size_t electrical_samples = 0, mechanical_windows = 0;
+  double electrical_rms_a = 0.0, mechanical_rms_a = 0.0;  // residual RMS after the fit
+  int iterations = 0;
+  double solve_s = 0.0;
+  // Ticks of usable data by segment kind (steady speed, ramp, step transient).
+  size_t steady_ticks = 0, ramp_ticks = 0, step_ticks = 0;
+  std::vector<const Estimate*> All() const {
+    return {&resistance, &back_emf, &torque_constant, &viscous, &coulomb, &inertia, &inductance};
+  }
+};
+
+// Measured against predicted, for the report's plots.
+struct ElectricalRow {
+  double t_s = 0.0;
+  int motor = 0;
+  double current_a = 0.0, current_pred_a = 0.0;      // predicted from V and w
+  double speed_rad_s = 0.0, speed_pred_rad_s = 0.0;  // predicted from V and i
+};
+struct MechanicalRow {
+  double t_s = 0.0;
+  int motor = 0;
+  double speed_rad_s = 0.0, accel_rad_s2 = 0.0;
+  double current_a = 0.0, current_pred_a = 0.0;  // window mean, and from the friction model
+};
+
+struct MotorFitResult {
+  std::vector<MotorFit> motors;  // FL, FR, RR, RL
+  std::vector<ElectricalRow> electrical;
+  std::vector<MechanicalRow> mechanical;
+};
+
+// Throws std::runtime_error if no run has usable ticks (enabled drives, consecutive seqs).
+MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& nominal,
+                         const MotorFitOptions& options);
+
+// The residual functors, exposed for the Jacobian checks in the tests. Parameters are in
+// scaled units so that every one is of order 1: R [ohm], k_e [mV s/rad], b [uN m s/rad],
+// tau_c [mN m], J [1e-7 kg m^2].
+struct ElectricalResidual {
+  double voltage_v, current_a, speed_rad_s, inv_sigma_a;
+  template <class T>
+  bool operator()(const T* r_ohm, const T* ke_mv, T* residual) const {
+    const T ke = ke_mv[0] * 1e-3;
+    residual[0] = (T(current_a) - (T(voltage_v) - ke * T(speed_rad_s)) / r_ohm[0]) * inv_sigma_a;
+    return true;
+  }
+};
+struct MechanicalResidual {
+  double mean_current_a, mean_speed_rad_s, mean_coulomb_shape, accel_rad_s2;
+  double fight_nm;  // known load from the other wheels' springs [N m]
+  double inv_sigma_a;
+  template <class T>
+  bool operator()(const T* kt_mv, const T* b_u, const T* tc_m, const T* j_7, T* residual) const {
+    const T torque = j_7[0] * 1e-7 * T(accel_rad_s2) + b_u[0] * 1e-6 * T(mean_speed_rad_s) +
+                     tc_m[0] * 1e-3 * T(mean_coulomb_shape) + T(fight_nm);
+    residual[0] = (T(mean_current_a) - torque / (kt_mv[0] * 1e-3)) * inv_sigma_a;
+    return true;
+  }
+};
+
+}  // namespace occ::calib

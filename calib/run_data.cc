@@ -1,0 +1,52 @@
+#include "calib/run_data.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "common/lcm_log.h"
+#include "common/node.h"
+
+namespace occ::calib {
+namespace {
+
+template <class Msg>
+void SortUnique(std::vector<Msg>* v) {
+  std::stable_sort(v->begin(), v->end(), [](const Msg& a, const Msg& b) { return a.seq < b.seq; });
+  v->erase(
+      std::unique(v->begin(), v->end(), [](const Msg& a, const Msg& b) { return a.seq == b.seq; }),
+      v->end());
+}
+
+}  // namespace
+
+RunData ReadRun(const std::string& file, const ReadOptions& options) {
+  RunData run;
+  run.file = file;
+  LogReader log(file);
+  try {
+    while (const lcm::LogEvent* ev = log.Next()) {
+      if (ev->channel == channel::kMotorState) {
+        run.motor.push_back(log.Decode<occ::motor_state_t>());
+      } else if (ev->channel == channel::kWheelState) {
+        run.wheel.push_back(log.Decode<occ::wheel_state_t>());
+      } else if (ev->channel == channel::kFbStatus) {
+        run.fb.push_back(log.Decode<occ::feedback_status_t>());
+      }
+    }
+  } catch (const LogError& e) {
+    // A message that does not decode is a type mismatch, not damage to skip over.
+    const bool undecodable = std::string(e.what()).find("does not decode") != std::string::npos;
+    if (!options.skip_bad || undecodable) throw;
+    run.damage = e.what();
+  }
+  if (run.motor.empty()) {
+    throw std::runtime_error(file + ": no " + std::string(channel::kMotorState) +
+                             " messages (is this a recording of the robot or the simulator?)");
+  }
+  SortUnique(&run.motor);
+  SortUnique(&run.wheel);
+  SortUnique(&run.fb);
+  return run;
+}
+
+}  // namespace occ::calib
