@@ -1,0 +1,114 @@
+// occ_bench_calibrate: calibration time of a long log (DESIGN.md §7, issue: a 10-minute,
+// 4-motor, 500 Hz log in <= 5 s). The log is made here: the simulator on the flat track
+// driven through the calibration mission's speed profile (ramps and steps, both ways),
+// repeated; its motor ticks are written as OCC_MOTOR_STATE to an LCM log, read back and
+// calibrated exactly as occ_calibrate does.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <lcm/lcm-cpp.hpp>
+#include <vector>
+
+#include "calib/motor_fit.h"
+#include "calib/run_data.h"
+#include "occ/motor_state_t.hpp"
+#include "sim/physics/simulator.h"
+#include "sim/physics/track.h"
+
+namespace {
+
+// Rim speed of the calibration mission's profile at time t within one 77 s cycle [m/s].
+double ProfileSpeed(double t) {
+  const double c = std::fmod(t, 77.0);
+  auto ramp = [](double x, double a, double b, double len) { return a + (b - a) * x / len; };
+  if (c < 1.0) return 0.0;
+  if (c < 13.0) return ramp(c - 1.0, 0.0, 0.09, 12.0);
+  if (c < 25.0) return ramp(c - 13.0, 0.09, 0.0, 12.0);
+  if (c < 26.0) return 0.0;
+  if (c < 38.0) return ramp(c - 26.0, 0.0, -0.09, 12.0);
+  if (c < 50.0) return ramp(c - 38.0, -0.09, 0.0, 12.0);
+  if (c < 51.0) return 0.0;
+  const double steps[] = {0.03, 0.06, 0.09, 0.03, 0.0, -0.03, -0.06, -0.09, -0.03, 0.0};
+  const int k = std::min(9, static_cast<int>((c - 51.0) / 3.0));
+  return steps[k];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Calibration time of a long simulated log (prints the figures)"};
+  double minutes = 10.0, rate_hz = 500.0;
+  std::string log_file = "/tmp/occ_bench_calibrate.lcmlog";
+  app.add_option("--minutes", minutes, "log length")->check(CLI::Range(0.5, 120.0));
+  app.add_option("--rate-hz", rate_hz, "tick rate")->check(CLI::Range(100.0, 2000.0));
+  app.add_option("--log", log_file, "where the generated log is written");
+  CLI11_PARSE(app, argc, argv);
+
+  const occ::RobotConfig robot = occ::LoadRobotConfig("config/robot.yaml");
+  occ::sim::SimOptions options;
+  options.tick_s = 1.0 / rate_hz;
+  occ::sim::Track track = occ::sim::LoadTrack("sim/tracks/flat.yaml");
+  track.start_s_m = -50.0;  // room for the repeated cycles' net travel
+  track.end_s_m = 50.0;
+  occ::sim::Simulator sim(robot, track, options);
+  const int64_t ticks = static_cast<int64_t>(minutes * 60.0 * rate_hz);
+  {
+    lcm::LogFile log(log_file, "w");
+    if (!log.good()) {
+      std::fprintf(stderr, "occ_bench_calibrate: cannot write %s\n", log_file.c_str());
+      return 1;
+    }
+    std::vector<uint8_t> buf;
+    // A first-order filter stands in for planar control's acceleration limit.
+    double speed = 0.0;
+    const double r = robot.geometry.wheel_radius_m;
+    for (int64_t k = 0; k < ticks; ++k) {
+      const double target = ProfileSpeed(k * options.tick_s);
+      speed += std::clamp(target - speed, -0.1 * options.tick_s, 0.1 * options.tick_s);
+      std::array<double, occ::kNumWheels> cmd{};
+      for (int i = 0; i < occ::kNumWheels; ++i) {
+        cmd[i] = robot.motor_sign[i] * speed / r * robot.gear_ratio;
+      }
+      const occ::sim::SensorReadings& s = sim.Step(cmd);
+      occ::motor_state_t m{};
+      m.utime = s.utime_us;
+      m.seq = s.seq;
+      for (int i = 0; i < occ::kNumWheels; ++i) {
+        m.position_rad[i] = s.position_rad[i];
+        m.velocity_rad_s[i] = s.velocity_rad_s[i];
+        m.current_a[i] = s.current_a[i];
+        m.voltage_v[i] = s.voltage_v[i];
+        m.status[i] = s.status[i];
+      }
+      buf.resize(m.getEncodedSize());
+      m.encode(buf.data(), 0, buf.size());
+      lcm::LogEvent ev{};
+      ev.timestamp = m.utime;
+      ev.channel = "OCC_MOTOR_STATE";
+      ev.datalen = static_cast<int32_t>(buf.size());
+      ev.data = buf.data();
+      log.writeEvent(&ev);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const occ::calib::RunData run = occ::calib::ReadRun(log_file, {});
+  const auto read = std::chrono::steady_clock::now();
+  occ::calib::MotorFitOptions fit_options;
+  fit_options.progress = false;
+  const occ::calib::MotorFitResult fit = occ::calib::FitMotors({run}, robot, fit_options);
+  const auto done = std::chrono::steady_clock::now();
+  const double read_s = std::chrono::duration<double>(read - start).count();
+  const double total_s = std::chrono::duration<double>(done - start).count();
+  std::printf("log: %.1f min, %lld ticks at %.0f Hz, 4 motors (%s)\n", minutes,
+              static_cast<long long>(ticks), rate_hz, log_file.c_str());
+  std::printf("calibration: %.2f s (read %.2f s, fit %.2f s); target <= 5 s: %s\n", total_s, read_s,
+              total_s - read_s, total_s <= 5.0 ? "met" : "NOT met");
+  for (const occ::calib::MotorFit& m : fit.motors) {
+    std::printf("  %s: R %.4g ohm, k_e %.5g V s/rad, %zu samples, %zu windows, %.2f s\n",
+                m.name.c_str(), m.resistance.value, m.back_emf.value, m.electrical_samples,
+                m.mechanical_windows, m.solve_s);
+  }
+  std::remove(log_file.c_str());
+  return 0;
+}
