@@ -27,7 +27,8 @@ void Write(const std::filesystem::path& path, const std::string& text) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Fits each motor's resistance, back-EMF and torque constant, friction and inertia from "
+      "Fits each motor's resistance, back-EMF and torque constant and friction (the inertia with "
+      "--fit-inertia) from "
       "recorded runs (lcm-logger logs with OCC_MOTOR_STATE; the calibration mission "
       "config/missions/calibration.yaml gives a good one). Writes the calibration YAML that "
       "occ_drivetrain --calibration reads, a markdown report and the CSV series of its plots."};
