@@ -4,7 +4,7 @@
 //   in/out: each hosted stage's own channels, as its node binary has them (its flags
 //           carry the stage's prefix: --ff-mode, --fb-input, --dt-setpoint-channel, ...)
 //   out: OCC_HEALTH for every hosted stage under its name, and for the process (--name)
-//   The stages' node objects are the nodes' own (feedback: compose/feedback_node.h).
+//   The stages' node objects are the nodes' own (feedback: feedback/feedback_node.h).
 #include <poll.h>
 #include <spdlog/spdlog.h>
 
@@ -15,9 +15,9 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/robot_config.h"
-#include "compose/feedback_node.h"
 #include "drivetrain/drivetrain_node.h"
 #include "feedback/feedback_config.h"
+#include "feedback/feedback_node.h"
 #include "feedforward/feedforward_config.h"
 #include "feedforward/feedforward_node.h"
 #include "planar_control/planar_node.h"
@@ -45,7 +45,7 @@ struct Flags {
 struct Hosted {
   std::unique_ptr<occ::planar::PlanarNode> planar;
   std::unique_ptr<occ::ff::FeedforwardNode> feedforward;
-  std::unique_ptr<occ::compose::FeedbackNode> feedback;
+  std::unique_ptr<occ::feedback::FeedbackNode> feedback;
   std::unique_ptr<occ::drivetrain::DrivetrainNode> drivetrain;
 
   // (stage name, counters) of every hosted stage, in cascade order.
@@ -80,7 +80,7 @@ Hosted Build(lcm::LCM& lcm, const Flags& f) {
     if (!f.fb_mode.empty()) {
       c.mode = f.fb_mode == "thesis" ? occ::feedback::Mode::kThesis : occ::feedback::Mode::kDefault;
     }
-    h.feedback = std::make_unique<occ::compose::FeedbackNode>(lcm, c, f.fb_input, f.fb_output);
+    h.feedback = std::make_unique<occ::feedback::FeedbackNode>(lcm, c, f.fb_input, f.fb_output);
   }
   if (chosen.count("drivetrain")) {
     const occ::drivetrain::DrivetrainConfig c = occ::drivetrain::LoadDrivetrainConfig(f.dt_config);

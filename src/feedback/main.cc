@@ -7,13 +7,11 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <optional>
 
 #include "common/config.h"
 #include "common/node.h"
-#include "common/tick_buffer.h"
 #include "feedback/feedback_config.h"
-#include "feedback/feedback_lcm.h"
+#include "feedback/feedback_node.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"OCC feedback: front/rear torque comparison"};
@@ -48,73 +46,8 @@ int main(int argc, char** argv) {
     spdlog::error("cannot open LCM at {}", occ::ResolveLcmUrl(url));
     return 1;
   }
-  occ::feedback::FeedbackController controller(config);
-  occ::HealthCounters health;
-  occ::Throttle reject_log, stale_log;
-
-  // Wheel states wait here until the set-points of their tick arrive, and set-points
-  // that overtake their tick's wheel state wait for it (until the next set-points), so
-  // the output does not depend on arrival timing (common/tick_buffer.h).
-  occ::TickBuffer<occ::wheel_state_t> states;
-  int64_t newest_state_seq = -1;
-  std::optional<occ::wheel_speeds_t> pending;
-  const auto feed = [&](const occ::wheel_state_t& m) {
-    if (controller.OnWheelState(occ::feedback::FromLcm(m))) return;
-    ++health.rejected;
-    int64_t n = 0;
-    if (reject_log.Allow(&n)) {
-      spdlog::warn("rejected wheel state seq {}: non-finite torque or speed ({} more)", m.seq, n);
-    }
-  };
-  const auto process = [&](const occ::wheel_speeds_t& m) {
-    const int64_t t0 = occ::MonotonicUs();
-    states.TakeUpTo(m.seq, feed);
-    occ::feedback::Status status;
-    const occ::feedback::Speeds in = occ::feedback::FromLcm(m);
-    const occ::wheel_speeds_t out = occ::feedback::ToLcm(controller.Step(in, &status));
-    lcm.publish(output, &out);
-    const occ::feedback_status_t st = occ::feedback::ToLcm(status, in, config.mode);
-    lcm.publish(occ::channel::kFbStatus, &st);
-    if (status.reason == "stale" || status.reason == "non-finite") {
-      ++health.stale;
-      int64_t n = 0;
-      if (stale_log.Allow(&n)) {
-        spdlog::warn("seq {}: {} input, set-points passed through ({} more)", m.seq, status.reason,
-                     n);
-      }
-    }
-    health.last_seq = m.seq;
-    health.RecordStep(static_cast<double>(occ::MonotonicUs() - t0));
-  };
-  const auto release_pending = [&] {
-    if (!pending) return;
-    const occ::wheel_speeds_t m = *pending;
-    pending.reset();
-    process(m);
-  };
-  occ::Subscribe<occ::wheel_state_t>(lcm, occ::channel::kWheelState, occ::kControlQueue,
-                                     [&](const occ::wheel_state_t& m) {
-                                       ++health.received;
-                                       if (!states.Push(m.seq, m)) {
-                                         ++health.dropped;
-                                         return;
-                                       }
-                                       newest_state_seq = m.seq;
-                                       if (pending && m.seq >= pending->seq) release_pending();
-                                     });
-  occ::Subscribe<occ::wheel_speeds_t>(lcm, input, occ::kControlQueue,
-                                      [&](const occ::wheel_speeds_t& m) {
-                                        ++health.received;
-                                        release_pending();
-                                        if (newest_state_seq < m.seq) {
-                                          pending = m;
-                                          return;
-                                        }
-                                        process(m);
-                                      });
-  health.ready = true;
-  health.state = "running";
+  const occ::feedback::FeedbackNode node(lcm, config, input, output);
   occ::RunOptions options;
   options.node_name = "feedback";
-  return occ::RunNode(lcm, health, options);
+  return occ::RunNode(lcm, node.counters(), options);
 }

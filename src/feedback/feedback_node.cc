@@ -1,12 +1,12 @@
-#include "compose/feedback_node.h"
+#include "feedback/feedback_node.h"
 
 #include <spdlog/spdlog.h>
 
 #include "feedback/feedback_lcm.h"
 
-namespace occ::compose {
+namespace occ::feedback {
 
-FeedbackNode::FeedbackNode(lcm::LCM& lcm, const feedback::Config& config, std::string input_channel,
+FeedbackNode::FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
                            std::string output_channel)
     : lcm_(lcm),
       mode_(config.mode),
@@ -48,7 +48,7 @@ void FeedbackNode::ReleasePending() {
 }
 
 void FeedbackNode::Feed(const occ::wheel_state_t& m) {
-  if (controller_.OnWheelState(feedback::FromLcm(m))) return;
+  if (controller_.OnWheelState(FromLcm(m))) return;
   ++counters_.rejected;
   int64_t n = 0;
   if (reject_log_.Allow(&n)) {
@@ -60,11 +60,11 @@ void FeedbackNode::Feed(const occ::wheel_state_t& m) {
 void FeedbackNode::Process(const occ::wheel_speeds_t& m) {
   const int64_t t0 = MonotonicUs();
   states_.TakeUpTo(m.seq, [this](const occ::wheel_state_t& s) { Feed(s); });
-  feedback::Status status;
-  const feedback::Speeds in = feedback::FromLcm(m);
-  const occ::wheel_speeds_t out = feedback::ToLcm(controller_.Step(in, &status));
+  Status status;
+  const Speeds in = FromLcm(m);
+  const occ::wheel_speeds_t out = ToLcm(controller_.Step(in, &status));
   lcm_.publish(output_channel_, &out);
-  const occ::feedback_status_t st = feedback::ToLcm(status, in, mode_);
+  const occ::feedback_status_t st = ToLcm(status, in, mode_);
   lcm_.publish(channel::kFbStatus, &st);
   if (status.reason == "stale" || status.reason == "non-finite") {
     ++counters_.stale;
@@ -78,4 +78,4 @@ void FeedbackNode::Process(const occ::wheel_speeds_t& m) {
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
 }
 
-}  // namespace occ::compose
+}  // namespace occ::feedback

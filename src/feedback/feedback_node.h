@@ -1,11 +1,9 @@
-// The feedback stage wired to LCM as an object, so that occ_composed can host it beside
-// the other stages on one LCM instance:
+// Wiring of the feedback controller to LCM, for occ_feedback and occ_composed alike:
 //   OCC_WHEEL_STATE + set-points (input channel) in; corrected set-points (output
 //   channel, same seq/utime) and OCC_FB_STATUS out, one each per input set-point.
-// The same wiring as src/feedback/main.cc (which keeps its own copy): wheel states wait
-// until the set-points of their tick arrive, set-points that overtake their tick's wheel
-// state wait for it (until the next set-points), so the output does not depend on
-// arrival timing. test/compose's equality test checks both against each other.
+// Wheel states wait until the set-points of their tick arrive, and set-points that
+// overtake their tick's wheel state wait for it (until the next set-points), so the
+// output does not depend on arrival timing (common/tick_buffer.h).
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -18,12 +16,12 @@
 #include "occ/wheel_speeds_t.hpp"
 #include "occ/wheel_state_t.hpp"
 
-namespace occ::compose {
+namespace occ::feedback {
 
 class FeedbackNode {
  public:
   // Subscribes on `lcm`; `lcm` must outlive the node.
-  FeedbackNode(lcm::LCM& lcm, const feedback::Config& config, std::string input_channel,
+  FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
                std::string output_channel);
   FeedbackNode(const FeedbackNode&) = delete;
   FeedbackNode& operator=(const FeedbackNode&) = delete;
@@ -38,8 +36,8 @@ class FeedbackNode {
   void ReleasePending();
 
   lcm::LCM& lcm_;
-  feedback::Mode mode_;
-  feedback::FeedbackController controller_;
+  Mode mode_;
+  FeedbackController controller_;
   std::string output_channel_;
   HealthCounters counters_;
   TickBuffer<occ::wheel_state_t> states_;
@@ -49,4 +47,4 @@ class FeedbackNode {
   Throttle stale_log_;
 };
 
-}  // namespace occ::compose
+}  // namespace occ::feedback
