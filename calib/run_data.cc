@@ -22,23 +22,19 @@ void SortUnique(std::vector<Msg>* v) {
 RunData ReadRun(const std::string& file, const ReadOptions& options) {
   RunData run;
   run.file = file;
-  LogReader log(file);
-  try {
-    while (const lcm::LogEvent* ev = log.Next()) {
-      if (ev->channel == channel::kMotorState) {
-        run.motor.push_back(log.Decode<occ::motor_state_t>());
-      } else if (ev->channel == channel::kWheelState) {
-        run.wheel.push_back(log.Decode<occ::wheel_state_t>());
-      } else if (ev->channel == channel::kFbStatus) {
-        run.fb.push_back(log.Decode<occ::feedback_status_t>());
-      }
+  // Damage ends the log with --skip-bad (the events before it are used), else throws; a
+  // message that does not decode as its channel's type always throws.
+  LogReader log(file, options.skip_bad ? LogReader::OnDamage::kEnd : LogReader::OnDamage::kThrow);
+  while (const lcm::LogEvent* ev = log.Next()) {
+    if (ev->channel == channel::kMotorState) {
+      run.motor.push_back(log.Decode<occ::motor_state_t>());
+    } else if (ev->channel == channel::kWheelState) {
+      run.wheel.push_back(log.Decode<occ::wheel_state_t>());
+    } else if (ev->channel == channel::kFbStatus) {
+      run.fb.push_back(log.Decode<occ::feedback_status_t>());
     }
-  } catch (const LogError& e) {
-    // A message that does not decode is a type mismatch, not damage to skip over.
-    const bool undecodable = std::string(e.what()).find("does not decode") != std::string::npos;
-    if (!options.skip_bad || undecodable) throw;
-    run.damage = e.what();
   }
+  run.damage = log.damage();
   if (run.motor.empty()) {
     throw std::runtime_error(file + ": no " + std::string(channel::kMotorState) +
                              " messages (is this a recording of the robot or the simulator?)");

@@ -7,6 +7,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "bench/children.h"
+#include "common/lcm_log.h"
 #include "common/node.h"
 #include "common/robot_config.h"
 #include "compose/composition.h"
@@ -115,22 +116,23 @@ LockstepResult BenchLockstep(const std::string& bin_dir, const std::string& grap
         "occ_launch " + graph + " exited with " + std::to_string(rc) + " (see " + run_dir + ")";
     return out;
   }
-  lcm::LogFile log(run_dir + "/run.lcmlog", "r");
-  if (!log.good()) {
-    out.error = "no recording " + run_dir + "/run.lcmlog";
-    return out;
-  }
   int64_t first_wall = -1, last_wall = -1, first_utime = -1, last_utime = -1;
-  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
-    if (e->channel != channel::kMotorState) continue;
-    occ::motor_state_t m;
-    if (m.decode(e->data, 0, e->datalen) < 0) continue;
-    if (first_wall < 0) {
-      first_wall = e->timestamp;
-      first_utime = m.utime;
+  try {
+    // A damaged tail (the recorder stopped mid-event) ends the run; the ticks before count.
+    LogReader log(run_dir + "/run.lcmlog", LogReader::OnDamage::kEnd);
+    while (const lcm::LogEvent* e = log.Next()) {
+      if (e->channel != channel::kMotorState) continue;
+      const auto m = log.Decode<occ::motor_state_t>();
+      if (first_wall < 0) {
+        first_wall = e->timestamp;
+        first_utime = m.utime;
+      }
+      last_wall = e->timestamp;
+      last_utime = m.utime;
     }
-    last_wall = e->timestamp;
-    last_utime = m.utime;
+  } catch (const LogError& e) {
+    out.error = e.what();
+    return out;
   }
   if (last_wall <= first_wall) {
     out.error = "fewer than two OCC_MOTOR_STATE messages in " + run_dir + "/run.lcmlog";

@@ -35,7 +35,8 @@ LogError::LogError(const std::string& file, int64_t offset, const std::string& w
       file_(file),
       offset_(offset) {}
 
-LogReader::LogReader(const std::string& path) : path_(path) {
+LogReader::LogReader(const std::string& path, OnDamage on_damage)
+    : path_(path), on_damage_(on_damage) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
     throw LogError(path, -1, "cannot open log (no such file)");
@@ -56,21 +57,28 @@ const lcm::LogEvent* LogReader::Next() {
       // lcm::LogFile also refuses an intact event whose successor has a bad header: find
       // where the damage really starts.
       const int64_t damage = before + IntactEventBytes(f, before);
-      throw LogError(path_, damage,
-                     "truncated or corrupt event (" + std::to_string(size_ - damage) +
-                         " bytes to the end of the file do not form an event)");
+      return Damaged(LogError(path_, damage,
+                              "truncated or corrupt event (" + std::to_string(size_ - damage) +
+                                  " bytes to the end of the file do not form an event)"));
     }
     return nullptr;
   }
   const int64_t after = ftello(f);
   offset_ = after - kEventHeaderBytes - event_->channel.size() - event_->datalen;
   if (offset_ != before) {
-    throw LogError(path_, before,
-                   "corrupt: " + std::to_string(offset_ - before) +
-                       " bytes before the next sync word (event on " + event_->channel + " at " +
-                       std::to_string(offset_) + ")");
+    return Damaged(LogError(path_, before,
+                            "corrupt: " + std::to_string(offset_ - before) +
+                                " bytes before the next sync word (event on " + event_->channel +
+                                " at " + std::to_string(offset_) + ")"));
   }
   return event_;
+}
+
+const lcm::LogEvent* LogReader::Damaged(const LogError& error) {
+  if (on_damage_ == OnDamage::kThrow) throw error;
+  damage_ = error.what();
+  event_ = nullptr;
+  return nullptr;
 }
 
 void LogReader::ThrowUndecodable(const char* type) const {
@@ -78,6 +86,24 @@ void LogReader::ThrowUndecodable(const char* type) const {
   throw LogError(
       path_, offset_,
       "channel " + channel + " does not decode as " + type + " (type mismatch or corrupt payload)");
+}
+
+LogWriter::LogWriter(const std::string& path) : path_(path) {
+  log_ = std::make_unique<lcm::LogFile>(path, "w");
+  if (!log_->good()) throw LogError(path, -1, "cannot create log");
+}
+
+LogWriter::~LogWriter() = default;
+
+void LogWriter::WriteRaw(const std::string& channel, int64_t timestamp_us) {
+  lcm::LogEvent event{};
+  event.timestamp = timestamp_us;
+  event.channel = channel;
+  event.datalen = static_cast<int32_t>(buffer_.size());
+  event.data = buffer_.data();
+  if (log_->writeEvent(&event) != 0) {
+    throw LogError(path_, -1, "cannot write (disk full?)");
+  }
 }
 
 }  // namespace occ

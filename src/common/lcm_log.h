@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace occ {
 
@@ -26,20 +27,21 @@ class LogError : public std::runtime_error {
 
 class LogReader {
  public:
+  // What damage (a truncated event, garbage before a sync word) does: throw LogError, or
+  // end the log there like its end of file, with damage() saying where.
+  enum class OnDamage { kThrow, kEnd };
   // Throws LogError if the file cannot be opened.
-  explicit LogReader(const std::string& path);
+  explicit LogReader(const std::string& path, OnDamage on_damage = OnDamage::kThrow);
   ~LogReader();
   LogReader(const LogReader&) = delete;
   LogReader& operator=(const LogReader&) = delete;
 
-  // The next event, or nullptr at the clean end of the file. Throws LogError at the first
-  // damage: a truncated event, or bytes skipped before a sync word. Events before the
-  // damage have been returned; the reader is unusable after a throw.
+  // The next event, or nullptr at the end of the file (or at the first damage with
+  // OnDamage::kEnd). Events before the damage have been returned; after a throw the reader
+  // is unusable.
   const lcm::LogEvent* Next();
-  // Byte offset where the event last returned by Next() starts.
-  int64_t offset() const { return offset_; }
-  int64_t file_size() const { return size_; }
-  const std::string& path() const { return path_; }
+  // Empty, or the damage that ended the log (file, byte offset, what), with OnDamage::kEnd.
+  const std::string& damage() const { return damage_; }
 
   // Decodes the last event as Msg; throws LogError (type mismatch or corrupt payload)
   // naming channel, offset and type.
@@ -55,10 +57,38 @@ class LogReader {
  private:
   [[noreturn]] void ThrowUndecodable(const char* type) const;
 
+  const lcm::LogEvent* Damaged(const LogError& error);
+
   std::string path_;
+  OnDamage on_damage_;
+  std::string damage_;
   std::unique_ptr<lcm::LogFile> log_;
   const lcm::LogEvent* event_ = nullptr;
   int64_t offset_ = 0, size_ = 0;
+};
+
+// Writes typed messages to a new LCM log (tests, generated benchmark logs).
+class LogWriter {
+ public:
+  // Throws LogError if the file cannot be created.
+  explicit LogWriter(const std::string& path);
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+
+  template <class Msg>
+  void Write(const std::string& channel, int64_t timestamp_us, const Msg& msg) {
+    buffer_.resize(msg.getEncodedSize());
+    msg.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+    WriteRaw(channel, timestamp_us);
+  }
+
+ private:
+  void WriteRaw(const std::string& channel, int64_t timestamp_us);
+
+  std::string path_;
+  std::unique_ptr<lcm::LogFile> log_;
+  std::vector<uint8_t> buffer_;
 };
 
 }  // namespace occ

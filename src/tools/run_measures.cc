@@ -1,11 +1,12 @@
 #include "tools/run_measures.h"
 
 #include <cmath>
-#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/lcm_log.h"
+#include "common/node.h"
 #include "kinematics/profile.h"
 #include "occ/feedback_status_t.hpp"
 #include "occ/feedforward_status_t.hpp"
@@ -25,11 +26,6 @@ struct Tick {
   occ::sim_truth_t truth;
   occ::motor_cmd_t cmd;
 };
-
-template <class Msg>
-bool Decode(const lcm::LogEvent& ev, Msg* msg) {
-  return msg->decode(ev.data, 0, ev.datalen) == ev.datalen;
-}
 
 // Signed turn of the path over [begin, end]: kinks (left turn = concave, > 0) and arcs
 // (convex, < 0).
@@ -56,47 +52,33 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// A damaged tail (a recording cut mid-event) ends the log: the events before it are the run.
+// A message that does not decode as its channel's type is an error (LogError names it).
 void ReadLog(const std::string& file, std::map<int64_t, Tick>* ticks,
              std::vector<occ::motor_state_t>* states) {
-  lcm::LogFile log(file, "r");
-  if (!log.good()) throw std::runtime_error(file + ": cannot open log");
-  while (true) {
-    const long offset = std::ftell(log.getFilePtr());
-    const lcm::LogEvent* ev = log.readNextEvent();
-    if (ev == nullptr) break;
+  LogReader log(file, LogReader::OnDamage::kEnd);
+  while (const lcm::LogEvent* ev = log.Next()) {
     const std::string& ch = ev->channel;
-    bool ok = true;
-    if (ch == "OCC_WHEEL_STATE") {
-      occ::wheel_state_t m;
-      ok = Decode(*ev, &m);
-      if (ok && !(*ticks)[m.seq].has_wheel) {
+    if (ch == channel::kWheelState) {
+      const auto m = log.Decode<occ::wheel_state_t>();
+      if (!(*ticks)[m.seq].has_wheel) {
         (*ticks)[m.seq].wheel = m;
         (*ticks)[m.seq].has_wheel = true;
       }
-    } else if (ch == "OCC_SIM_TRUTH") {
-      occ::sim_truth_t m;
-      ok = Decode(*ev, &m);
-      if (ok) (*ticks)[m.seq].truth = m, (*ticks)[m.seq].has_truth = true;
-    } else if (ch == "OCC_MOTOR_CMD") {
-      occ::motor_cmd_t m;
-      ok = Decode(*ev, &m);
-      if (ok) (*ticks)[m.seq].cmd = m, (*ticks)[m.seq].has_cmd = true;
-    } else if (ch == "OCC_FF_STATUS") {
-      occ::feedforward_status_t m;
-      ok = Decode(*ev, &m);
-      if (ok) (*ticks)[m.seq].ff_q_motor = m.q_motor;
-    } else if (ch == "OCC_FB_STATUS") {
-      occ::feedback_status_t m;
-      ok = Decode(*ev, &m);
-      if (ok) (*ticks)[m.seq].fb_correction_m_s = m.correction_m_s;
-    } else if (ch == "OCC_MOTOR_STATE") {
-      occ::motor_state_t m;
-      ok = Decode(*ev, &m);
-      if (ok) states->push_back(m);
-    }
-    if (!ok) {
-      throw std::runtime_error(file + ": channel " + ch + " at byte offset " +
-                               std::to_string(offset) + " does not decode as its type");
+    } else if (ch == channel::kSimTruth) {
+      const auto m = log.Decode<occ::sim_truth_t>();
+      (*ticks)[m.seq].truth = m, (*ticks)[m.seq].has_truth = true;
+    } else if (ch == channel::kMotorCmd) {
+      const auto m = log.Decode<occ::motor_cmd_t>();
+      (*ticks)[m.seq].cmd = m, (*ticks)[m.seq].has_cmd = true;
+    } else if (ch == channel::kFfStatus) {
+      const auto m = log.Decode<occ::feedforward_status_t>();
+      (*ticks)[m.seq].ff_q_motor = m.q_motor;
+    } else if (ch == channel::kFbStatus) {
+      const auto m = log.Decode<occ::feedback_status_t>();
+      (*ticks)[m.seq].fb_correction_m_s = m.correction_m_s;
+    } else if (ch == channel::kMotorState) {
+      states->push_back(log.Decode<occ::motor_state_t>());
     }
   }
 }

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <lcm/lcm-cpp.hpp>
 #include <random>
 #include <vector>
 
@@ -86,8 +85,7 @@ TEST(CalibrationResiduals, VanishAtTheModelsTruth) {
 // A synthetic log of DC motors that follow the electrical model exactly.
 fs::path WriteLog(const std::string& name, bool constant_speed) {
   const fs::path path = fs::temp_directory_path() / (name + std::to_string(getpid()) + ".lcmlog");
-  lcm::LogFile log(path.string(), "w");
-  std::vector<uint8_t> buf;
+  LogWriter log(path.string());
   for (int k = 0; k < 3000; ++k) {
     occ::motor_state_t m{};
     m.utime = 1000000 + 2000 * int64_t{k};
@@ -103,14 +101,7 @@ fs::path WriteLog(const std::string& name, bool constant_speed) {
       m.voltage_v[i] = 4.1 * m.current_a[i] + 0.0134 * w;
       m.status[i] = 1;
     }
-    buf.resize(m.getEncodedSize());
-    m.encode(buf.data(), 0, buf.size());
-    lcm::LogEvent ev{};
-    ev.timestamp = m.utime;
-    ev.channel = "OCC_MOTOR_STATE";
-    ev.datalen = static_cast<int32_t>(buf.size());
-    ev.data = buf.data();
-    log.writeEvent(&ev);
+    log.Write("OCC_MOTOR_STATE", m.utime, m);
   }
   return path;
 }
@@ -189,15 +180,8 @@ TEST(CalibrationLogs, GarbageInsideTheLogIsReportedWhereItStarts) {
 TEST(CalibrationLogs, TypeMismatchAndMissingChannelAreClearErrors) {
   const fs::path path = fs::temp_directory_path() / ("occ_calib_type" + std::to_string(getpid()));
   {
-    lcm::LogFile log(path.string(), "w");
-    occ::wheel_state_t w{};
-    std::vector<uint8_t> buf(w.getEncodedSize());
-    w.encode(buf.data(), 0, buf.size());
-    lcm::LogEvent ev{};
-    ev.channel = "OCC_MOTOR_STATE";  // the wrong type on this channel
-    ev.datalen = static_cast<int32_t>(buf.size());
-    ev.data = buf.data();
-    log.writeEvent(&ev);
+    LogWriter log(path.string());
+    log.Write("OCC_MOTOR_STATE", 0, occ::wheel_state_t{});  // the wrong type on this channel
   }
   try {
     ReadRun(path.string(), {true});
@@ -207,15 +191,8 @@ TEST(CalibrationLogs, TypeMismatchAndMissingChannelAreClearErrors) {
         << e.what();
   }
   {
-    lcm::LogFile log(path.string(), "w");  // a log without OCC_MOTOR_STATE
-    occ::wheel_state_t w{};
-    std::vector<uint8_t> buf(w.getEncodedSize());
-    w.encode(buf.data(), 0, buf.size());
-    lcm::LogEvent ev{};
-    ev.channel = "OCC_WHEEL_STATE";
-    ev.datalen = static_cast<int32_t>(buf.size());
-    ev.data = buf.data();
-    log.writeEvent(&ev);
+    LogWriter log(path.string());  // a log without OCC_MOTOR_STATE
+    log.Write("OCC_WHEEL_STATE", 0, occ::wheel_state_t{});
   }
   try {
     ReadRun(path.string(), {});
