@@ -35,6 +35,22 @@ struct Window {
   double t_s, mean_current_a, mean_speed_rad_s, mean_shape, accel_rad_s2, mean_fight_nm;
 };
 
+// The functors are the one definition of the models: the solver, the residual RMS and
+// the report's predictions all evaluate them.
+ElectricalResidual ElectricalOf(const Sample& s, double inv_sigma) {
+  return {s.voltage_v, s.current_a, s.speed_rad_s, inv_sigma};
+}
+MechanicalResidual MechanicalOf(const Window& w, double inv_sigma) {
+  return {w.mean_current_a, w.mean_speed_rad_s, w.mean_shape,
+          w.accel_rad_s2,   w.mean_fight_nm,    inv_sigma};
+}
+template <class Functor, class... Params>
+double Evaluate(const Functor& f, const Params&... params) {
+  double residual = 0.0;
+  f(&params..., &residual);
+  return residual;
+}
+
 bool Usable(const occ::motor_state_t& m, int i) {
   const int32_t bad = motor_status::kFault | motor_status::kHeartbeatLost | motor_status::kNoData |
                       motor_status::kNotReady | motor_status::kBusError;
@@ -65,7 +81,8 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
         bool ok = true;
         for (int k = 0; k <= w && ok; ++k) {
           const double v = seg[k0 + k].speed_rad_s;
-          ok = std::abs(v) >= o.min_speed_rad_s && (v > 0) == (a.speed_rad_s > 0);
+          ok = std::abs(v) >= o.min_speed_rad_s && (v > 0) == (a.speed_rad_s > 0) &&
+               std::isfinite(seg[k0 + k].fight_nm);
         }
         if (!ok) continue;
         Window win{};
@@ -102,15 +119,17 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
       }
       // Every wheel of the rigid body rolls the same distance on a straight run, so a
       // wheel's encoder travel beyond the mean of the four is its spring's extra wind-up.
+      // NaN where another drive is not usable: its spring's load is unknown then.
       double travel[kNumWheels], mean_travel = 0.0;
       for (int j = 0; j < kNumWheels; ++j) {
-        travel[j] = robot.motor_sign[j] * (m[k].position_rad[j] - first.position_rad[j]) / gear;
+        travel[j] = Usable(m[k], j) ? robot.motor_sign[j] *
+                                          (m[k].position_rad[j] - first.position_rad[j]) / gear
+                                    : NAN;
         mean_travel += travel[j] / kNumWheels;
       }
       const double fight = robot.motor_sign[i] * fight_gain * (travel[i] - mean_travel);
       seg.push_back({m[k].utime * 1e-6, m[k].voltage_v[i], m[k].current_a[i],
-                     (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt,
-                     std::isfinite(fight) ? fight : 0.0});
+                     (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt, fight});
     }
     flush();
   }
@@ -282,7 +301,7 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
         Fmt("not fitted: %.0f windows accelerating >= %.0f rad/s^2, needs >= 20 (speed steps)",
             double(accel_windows), kMinAccelRadS2);
   }
-  const double tick_s = samples.size() > 1 ? (samples[1].t_s - samples[0].t_s) / stride : 0.002;
+  const double tick_s = all_samples.size() > 1 ? all_samples[1].t_s - all_samples[0].t_s : 0.002;
   fit.inductance.note =
       Fmt("not fitted: the electrical time constant L/R = %.0f us is far below the "
           "%.1f ms tick, so the current has settled at every sample",
@@ -299,18 +318,15 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
   for (int pass = 0; pass < 2; ++pass) {
     ceres::Problem problem;
     for (const Sample& s : samples) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ElectricalResidual, 1, 1, 1>(
-              new ElectricalResidual{s.voltage_v, s.current_a, s.speed_rad_s, 1.0 / sigma_e}),
-          new ceres::HuberLoss(o.huber_sigmas), &p_r, &p_ke);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ElectricalResidual, 1, 1, 1>(
+                                   new ElectricalResidual(ElectricalOf(s, 1.0 / sigma_e))),
+                               new ceres::HuberLoss(o.huber_sigmas), &p_r, &p_ke);
     }
     if (fit_friction) {
       for (const Window& w : windows) {
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<MechanicalResidual, 1, 1, 1, 1, 1>(
-                new MechanicalResidual{w.mean_current_a, w.mean_speed_rad_s, w.mean_shape,
-                                       w.accel_rad_s2, w.mean_fight_nm, 1.0 / sigma_m}),
-            new ceres::HuberLoss(o.huber_sigmas), &p_ke, &p_b, &p_tc, &p_j);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MechanicalResidual, 1, 1, 1, 1, 1>(
+                                     new MechanicalResidual(MechanicalOf(w, 1.0 / sigma_m))),
+                                 new ceres::HuberLoss(o.huber_sigmas), &p_ke, &p_b, &p_tc, &p_j);
       }
     }
     if (samples.empty()) break;
@@ -342,14 +358,10 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
     // covariance below is in the data's own noise.
     e_res.clear();
     m_res.clear();
-    const double ke = p_ke * 1e-3;
-    for (const Sample& s : samples)
-      e_res.push_back(s.current_a - (s.voltage_v - ke * s.speed_rad_s) / p_r);
+    for (const Sample& s : samples) e_res.push_back(Evaluate(ElectricalOf(s, 1.0), p_r, p_ke));
     if (fit_friction) {
       for (const Window& w : windows) {
-        const double torque = p_j * 1e-7 * w.accel_rad_s2 + p_b * 1e-6 * w.mean_speed_rad_s +
-                              p_tc * 1e-3 * w.mean_shape + w.mean_fight_nm;
-        m_res.push_back(w.mean_current_a - torque / ke);
+        m_res.push_back(Evaluate(MechanicalOf(w, 1.0), p_ke, p_b, p_tc, p_j));
       }
     }
     if (!e_res.empty()) sigma_e = std::max(1e-6, Rms(e_res));
@@ -411,19 +423,18 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
   fit.k_rpm_per_v = 60.0 / (2.0 * kPi * fit.back_emf.value);
   fit.k_rpm_sigma = fit.k_rpm_per_v * fit.back_emf.sigma / fit.back_emf.value;
 
-  // Predictions for the report (at most ~4000 electrical rows per motor).
-  const double ke = fit.back_emf.value, rr = fit.resistance.value;
+  // Predictions for the report (at most ~4000 electrical rows per motor); the parameters
+  // hold the fitted values, or the robot file's where a constant was not fitted.
   const size_t plot_stride = std::max<size_t>(1, samples.size() / 4000);
   for (size_t k = 0; k < samples.size(); k += plot_stride) {
     const Sample& s = samples[k];
-    erows->push_back({s.t_s, i, s.current_a, (s.voltage_v - ke * s.speed_rad_s) / rr, s.speed_rad_s,
-                      (s.voltage_v - rr * s.current_a) / ke});
+    erows->push_back({s.t_s, i, s.current_a,
+                      s.current_a - Evaluate(ElectricalOf(s, 1.0), p_r, p_ke), s.speed_rad_s,
+                      (s.voltage_v - p_r * s.current_a) / (p_ke * 1e-3)});
   }
   for (const Window& w : windows) {
-    const double torque = fit.inertia.value * w.accel_rad_s2 +
-                          fit.viscous.value * w.mean_speed_rad_s +
-                          fit.coulomb.value * w.mean_shape + w.mean_fight_nm;
-    mrows->push_back({w.t_s, i, w.mean_speed_rad_s, w.accel_rad_s2, w.mean_current_a, torque / ke});
+    mrows->push_back({w.t_s, i, w.mean_speed_rad_s, w.accel_rad_s2, w.mean_current_a,
+                      w.mean_current_a - Evaluate(MechanicalOf(w, 1.0), p_ke, p_b, p_tc, p_j)});
   }
   fit.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return fit;
