@@ -6,4 +6,4 @@ occ_library(occ_calib
 target_include_directories(occ_calib PUBLIC ${PROJECT_SOURCE_DIR})
 occ_executable(occ_calibrate SOURCES main.cc DEPS occ_calib CLI11::CLI11)
 occ_executable(occ_bench_calibrate SOURCES bench_calibrate_main.cc
-               DEPS occ_calib occ_sim_physics CLI11::CLI11)
+               DEPS occ_calib occ_sim_node occ_teleop_lib occ_planar_control_lib CLI11::CLI11)

@@ -7,34 +7,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <lcm/lcm-cpp.hpp>
 #include <vector>
 
 #include "calib/motor_fit.h"
 #include "calib/run_data.h"
-#include "occ/motor_state_t.hpp"
+#include "common/lcm_log.h"
+#include "common/node.h"
+#include "planar_control/planar_controller.h"
+#include "sim/node/sim_lcm.h"
 #include "sim/physics/simulator.h"
 #include "sim/physics/track.h"
-
-namespace {
-
-// Rim speed of the calibration mission's profile at time t within one 77 s cycle [m/s].
-double ProfileSpeed(double t) {
-  const double c = std::fmod(t, 77.0);
-  auto ramp = [](double x, double a, double b, double len) { return a + (b - a) * x / len; };
-  if (c < 1.0) return 0.0;
-  if (c < 13.0) return ramp(c - 1.0, 0.0, 0.09, 12.0);
-  if (c < 25.0) return ramp(c - 13.0, 0.09, 0.0, 12.0);
-  if (c < 26.0) return 0.0;
-  if (c < 38.0) return ramp(c - 26.0, 0.0, -0.09, 12.0);
-  if (c < 50.0) return ramp(c - 38.0, -0.09, 0.0, 12.0);
-  if (c < 51.0) return 0.0;
-  const double steps[] = {0.03, 0.06, 0.09, 0.03, 0.0, -0.03, -0.06, -0.09, -0.03, 0.0};
-  const int k = std::min(9, static_cast<int>((c - 51.0) / 3.0));
-  return steps[k];
-}
-
-}  // namespace
+#include "teleop/mission.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Calibration time of a long simulated log (prints the figures)"};
@@ -52,43 +35,24 @@ int main(int argc, char** argv) {
   track.start_s_m = -50.0;  // room for the repeated cycles' net travel
   track.end_s_m = 50.0;
   occ::sim::Simulator sim(robot, track, options);
+  const occ::teleop::Mission mission = occ::teleop::LoadMission("config/missions/calibration.yaml");
+  const double accel =
+      occ::planar::LoadPlanarConfig("config/planar_control.yaml", robot).linear_accel_m_s2;
   const int64_t ticks = static_cast<int64_t>(minutes * 60.0 * rate_hz);
   {
-    lcm::LogFile log(log_file, "w");
-    if (!log.good()) {
-      std::fprintf(stderr, "occ_bench_calibrate: cannot write %s\n", log_file.c_str());
-      return 1;
-    }
-    std::vector<uint8_t> buf;
-    // A first-order filter stands in for planar control's acceleration limit.
-    double speed = 0.0;
-    const double r = robot.geometry.wheel_radius_m;
+    occ::LogWriter log(log_file);
+    const double r = robot.geometry.wheel_radius_m, max_step = accel * options.tick_s;
+    double speed = 0.0;  // the mission's speed through planar control's acceleration limit
     for (int64_t k = 0; k < ticks; ++k) {
-      const double target = ProfileSpeed(k * options.tick_s);
-      speed += std::clamp(target - speed, -0.1 * options.tick_s, 0.1 * options.tick_s);
+      const double t = std::fmod(k * options.tick_s, mission.duration_s());
+      const double target = occ::teleop::SampleMission(mission, t).linear_speed_m_s;
+      speed += std::clamp(target - speed, -max_step, max_step);
       std::array<double, occ::kNumWheels> cmd{};
       for (int i = 0; i < occ::kNumWheels; ++i) {
         cmd[i] = robot.motor_sign[i] * speed / r * robot.gear_ratio;
       }
-      const occ::sim::SensorReadings& s = sim.Step(cmd);
-      occ::motor_state_t m{};
-      m.utime = s.utime_us;
-      m.seq = s.seq;
-      for (int i = 0; i < occ::kNumWheels; ++i) {
-        m.position_rad[i] = s.position_rad[i];
-        m.velocity_rad_s[i] = s.velocity_rad_s[i];
-        m.current_a[i] = s.current_a[i];
-        m.voltage_v[i] = s.voltage_v[i];
-        m.status[i] = s.status[i];
-      }
-      buf.resize(m.getEncodedSize());
-      m.encode(buf.data(), 0, buf.size());
-      lcm::LogEvent ev{};
-      ev.timestamp = m.utime;
-      ev.channel = "OCC_MOTOR_STATE";
-      ev.datalen = static_cast<int32_t>(buf.size());
-      ev.data = buf.data();
-      log.writeEvent(&ev);
+      const occ::motor_state_t m = occ::sim::ToLcm(sim.Step(cmd));
+      log.Write(occ::channel::kMotorState, m.utime, m);
     }
   }
   const auto start = std::chrono::steady_clock::now();
