@@ -56,6 +56,8 @@ void ConfigReader::Fail(const std::string& key, const std::string& reason) const
   throw ConfigError(*file_ + ": " + PathOf(key) + ": " + reason);
 }
 
+void ConfigReader::Ignore(const std::string& key) const { used_->insert(key); }
+
 bool ConfigReader::Has(const std::string& key) const {
   used_->insert(key);
   return node_[key].IsDefined() && !node_[key].IsNull();

@@ -65,6 +65,9 @@ class ConfigReader {
   // Keys of this mapping in file order (for maps keyed by name).
   std::vector<std::string> Keys() const;
 
+  // Marks `key` as read without checking it: a section that belongs to another reader
+  // (e.g. the calibration file's sections for other components).
+  void Ignore(const std::string& key) const;
   // Throws ConfigError naming the first key that no Get*() asked for.
   void Finish() const;
 

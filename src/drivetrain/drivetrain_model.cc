@@ -54,9 +54,9 @@ DrivetrainModel ReadCalibration(const ConfigReader& c, const DrivetrainModel& no
   }
   // The calibration tool's other sections: its inputs, the fit statistics (calib/README.md)
   // and the feedback node's gains.
-  c.Has("source");
-  c.Has("fit");
-  c.Has("feedback");
+  c.Ignore("source");
+  c.Ignore("fit");
+  c.Ignore("feedback");
   c.Finish();
   return model;
 }

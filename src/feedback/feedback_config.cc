@@ -54,8 +54,8 @@ void ApplyCalibration(const std::string& path, Config* config) {
   config->margin_nm = f.GetDouble("margin_nm", Range::Closed(0.0, 10.0));
   // The rest of the calibration file (motor constants, fit statistics) is the
   // drivetrain's and the report's; only the feedback section is checked here.
-  f.Has("model");
-  f.Has("fit");
+  f.Ignore("model");
+  f.Ignore("fit");
   f.Finish();
 }
 

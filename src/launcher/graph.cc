@@ -57,7 +57,7 @@ Graph ReadGraph(const ConfigReader& c) {
   g.name = c.GetString("name");
   g.lcm_url = c.GetString("lcm_url", g.lcm_url);
   g.record = c.GetBool("record", true);
-  c.Has("vars");  // substituted before parsing
+  c.Ignore("vars");  // substituted before parsing
   std::set<std::string> names;
   for (const ConfigReader& node : c.Children("nodes")) {
     NodeSpec n = ReadNode(node);

@@ -32,6 +32,12 @@ TEST(ConfigReader, UnknownKeyNamesFileKeyAndValue) {
             "robot.yaml: wheel_radious_m: unknown key (value '0.03')");
 }
 
+TEST(ConfigReader, IgnoredSectionPassesFinishButAnUnknownSiblingDoesNot) {
+  const auto c = ConfigReader::FromString("fit: {x: 1}\nfitt: 2\n", "cal.yaml");
+  c.Ignore("fit");
+  EXPECT_EQ(ErrorOf([&] { c.Finish(); }), "cal.yaml: fitt: unknown key (value '2')");
+}
+
 TEST(ConfigReader, NestedKeysCarryTheirPath) {
   const auto c = ConfigReader::FromString("motor:\n  r: -2\n", "m.yaml");
   const auto m = c.Child("motor");
