@@ -2,6 +2,10 @@
 //
 //   LOG... (OCC_MOTOR_STATE) --> per-motor Ceres fits --> calibration YAML (drivetrain
 //   --calibration), markdown report, CSV series for the plots
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -23,6 +27,23 @@ void Write(const std::filesystem::path& path, const std::string& text) {
   if (!f) throw std::runtime_error(path.string() + ": cannot write");
 }
 
+// Runs PYTHON calib/plot_calibration.py DIR; false (and a message) if it fails.
+bool Plot(const std::string& python, const std::string& dir) {
+  std::fflush(stdout);
+  const std::string script = "calib/plot_calibration.py";
+  char* argv[] = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
+                  const_cast<char*>(dir.c_str()), nullptr};
+  pid_t pid = -1;
+  int status = 0;
+  if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv, environ) != 0 ||
+      waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "occ_calibrate: error: the plots failed: " << python << " " << script << " " << dir
+              << "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,6 +55,7 @@ int main(int argc, char** argv) {
       "occ_drivetrain --calibration reads, a markdown report and the CSV series of its plots."};
   std::vector<std::string> logs;
   std::string out = "out/calibration/calibration.yaml", robot_file = "config/robot.yaml";
+  std::string plot_python;
   bool skip_bad = false, quiet = false;
   occ::calib::MotorFitOptions options;
   app.add_option("logs", logs, "LCM log files")->required()->check(CLI::ExistingFile);
@@ -45,6 +67,9 @@ int main(int argc, char** argv) {
   app.add_flag("--fit-inertia", options.fit_inertia,
                "fit the effective inertia too (biased on flat-ground runs, calib/README.md)");
   app.add_flag("--quiet", quiet, "no progress lines while solving");
+  app.add_option("--plot-with", plot_python,
+                 "Python with matplotlib: draw the report's plots (calib/plot_calibration.py, "
+                 "from the working directory; ./occ calibrate passes the venv's)");
   app.add_option("--min-speed-rad-s", options.min_speed_rad_s,
                  "mechanical windows stay above this motor speed")
       ->check(CLI::Range(1.0, 10000.0));
@@ -93,6 +118,7 @@ int main(int argc, char** argv) {
     }
     std::printf("wrote %s (report %s) in %.2f s\n", yaml.c_str(), (dir / "calibration.md").c_str(),
                 seconds);
+    if (!plot_python.empty() && !Plot(plot_python, dir.string())) return 1;
   } catch (const std::exception& e) {
     std::cerr << "occ_calibrate: error: " << e.what() << "\n";
     return 1;
