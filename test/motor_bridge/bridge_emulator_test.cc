@@ -231,18 +231,7 @@ TEST(MotorBridgeSupervision, SilentPeerEpisodeIsRecovered) {
 
 TEST(MotorBridgeSupervision, DrivesStopWithin100msWhenTheBridgeDies) {
   Rig rig;
-  rig.Command(kSpeeds);
-  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
-  rig.RunUntil([](const MotorState&) { return false; }, 50);
-  const double ms_stop = rig.RunUntil(
-      [&](const MotorState&) {
-        // Stopped: below 5 % of the speed, the drives' own end-of-ramp threshold.
-        for (int i = 0; i < 4; ++i) {
-          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 5.0) return false;
-        }
-        return true;
-      },
-      300, /*bridge_alive=*/false);
+  const double ms_stop = rig.MsToStopAfterTheBridgeDies(kSpeeds, 50);
   ASSERT_GE(ms_stop, 0);
   EXPECT_LE(ms_stop, 100.0);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(rig.emu.drive(i).state(), cia402::State::kFault);

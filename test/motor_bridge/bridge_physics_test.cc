@@ -42,18 +42,7 @@ TEST(MotorBridgePhysics, DrivesEnableAndTheRobotFollowsTheCommandedSpeed) {
 
 TEST(MotorBridgePhysics, DrivesStopWithin100msWhenTheBridgeDies) {
   Rig rig({}, Physics());
-  rig.Command(kForward);
-  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
-  rig.RunUntil([](const MotorState&) { return false; }, 300);
-  const double ms_stop = rig.RunUntil(
-      [&](const MotorState&) {
-        for (int i = 0; i < 4; ++i) {
-          // 5 % of the speed; the simulated encoder resolves about 3 rad/s per ms.
-          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 5.0) return false;
-        }
-        return true;
-      },
-      300, /*bridge_alive=*/false);
+  const double ms_stop = rig.MsToStopAfterTheBridgeDies(kForward, 300);
   ASSERT_GE(ms_stop, 0);
   EXPECT_LE(ms_stop, 100.0);
 }

@@ -67,6 +67,22 @@ struct Rig {
     }
     return -1.0;
   }
+  // Drives `speeds` until every drive is enabled plus `settle_ms`, then kills the bridge:
+  // ms until every plant is below 5 rad/s (5 % of the speed, the drives' end-of-ramp
+  // threshold; the simulated encoder resolves about 3 rad/s per ms), or -1.
+  double MsToStopAfterTheBridgeDies(std::array<double, 4> speeds, double settle_ms) {
+    Command(speeds);
+    if (RunUntil([&](const MotorState& s) { return AllEnabled(s); }, 500) < 0) return -1.0;
+    RunUntil([](const MotorState&) { return false; }, settle_ms);
+    return RunUntil(
+        [&](const MotorState&) {
+          for (int i = 0; i < 4; ++i) {
+            if (std::fabs(emu.plant().Read(i).velocity_rad_s) > 5.0) return false;
+          }
+          return true;
+        },
+        300, /*bridge_alive=*/false);
+  }
   bool AllEnabled(const MotorState& s) const {
     for (int i = 0; i < 4; ++i) {
       if (!(s.status[i] & ms::kOperationEnabled)) return false;
