@@ -41,12 +41,15 @@ void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
 
 void SimNode::PublishTick() {
   const SensorReadings& r = sim_->sensors();
+  const Truth truth = sim_->truth();
+  // The tick's announcement goes out before the tick itself: the motor state starts the
+  // cascade, and feedforward must hold the announcement when that tick's plan reaches it
+  // (one hop against three), or a stall here would apply it a tick late.
+  if (options_.announce_obstacles) AnnounceObstacles(truth);
   const occ::motor_state_t state = ToLcm(r);
   lcm_->publish(channel::kMotorState, &state);
-  const Truth truth = sim_->truth();
   const occ::sim_truth_t t = ToLcm(truth, sim_->energy(), r.utime_us, r.seq);
   lcm_->publish(channel::kSimTruth, &t);
-  if (options_.announce_obstacles) AnnounceObstacles(truth);
   counters_.last_seq = r.seq;
 }
 
