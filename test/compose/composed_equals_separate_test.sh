@@ -21,5 +21,5 @@ for graph in sim sim_composed; do
     exit 1
   fi
 done
-.venv/bin/python test/compose/compare_motor_cmds.py "$build" "$tmp/sim/run.lcmlog" \
+.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/sim/run.lcmlog" \
   "$tmp/sim_composed/run.lcmlog"

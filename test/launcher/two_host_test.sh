@@ -3,7 +3,8 @@
 # inside them, multicast routed over the veth, LCM ttl=1). The base station runs teleop
 # and planar control, the robot host the simulator, drivetrain, feedforward and feedback
 # (config/graphs/sim.yaml, split with --host). Prints the run's §8 measures beside those
-# of the same run on one host, and exits 0 if they are equal. Needs root.
+# of the same run on one host, and exits 0 if the motor commands of both runs are equal
+# tick by tick (test/compare_motor_cmds.py). Needs root.
 # Usage: test/launcher/two_host_test.sh [BUILD_DIR]
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -57,15 +58,22 @@ fi
 for run in robot single; do
   "$build/bin/occ_measure" --log "$tmp/$run/run.lcmlog" --track $track --out "$tmp/$run.json" || exit 1
 done
+# The measures of both runs, for the record: they come from the recordings, and the
+# recorder may drop a message under load (a dropped peak sample changes the peak).
 python3 - "$tmp/robot.json" "$tmp/single.json" <<'PY'
 import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:])
 keys = ("peak_torque_nm", "abs_peak_torque_nm", "fight_torque_nm")
-for name, d in (("two hosts", a), ("one host", b)):
+for name, f in (("two hosts", sys.argv[1]), ("one host", sys.argv[2])):
+    d = json.load(open(f))
     e = d["edges"][0]
     print(f"{name:9s}: {d['ticks']} ticks recorded, distance {1e3 * d['distance_m']:.4f} mm, "
           + ", ".join(f"{k} {e.get(k, float('nan')):.6f}" for k in keys))
-same = a["distance_m"] == b["distance_m"] and all(a["edges"][0].get(k) == b["edges"][0].get(k) for k in keys)
-print("equal" if same else "DIFFERENT")
-sys.exit(0 if same else 1)
 PY
+# The check: the motor commands are the same on every tick both recordings hold.
+.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/robot/run.lcmlog" "$tmp/single/run.lcmlog"
+rc=$?
+if [ $rc -ne 0 ]; then
+  # Lockstep is deterministic only while no wall-clock deadline expires: say which did.
+  grep -H "no teleop command\|lockstep timeout\|HOLD at\|dropped" "$tmp"/{base,robot,single}/*.log
+fi
+exit $rc

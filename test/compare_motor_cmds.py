@@ -7,7 +7,7 @@ and the recorder dropped few ticks (a tick missing from one log is counted apart
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
 import occlog  # noqa: E402
 
 MAX_UNMATCHED_FRACTION = 0.01  # recorder drops (DESIGN.md: the recorder hears every channel)
