@@ -31,6 +31,7 @@ struct Flags {
   std::string robot = "config/robot.yaml";
   std::string planar_config = "config/planar_control.yaml";
   bool teleop_sync_from_start = false;
+  double teleop_sync_wait_s = -1.0;  // < 0: the config's
   std::string ff_config = "config/feedforward.yaml";
   std::string ff_mode;
   std::string ff_input = occ::channel::kWheelPlan, ff_output = occ::channel::kWheelFf;
@@ -67,6 +68,7 @@ Hosted Build(lcm::LCM& lcm, const Flags& f) {
   if (chosen.count("planar_control")) {
     occ::planar::PlanarConfig c = occ::planar::LoadPlanarConfig(f.planar_config, robot);
     if (f.teleop_sync_from_start) c.teleop_sync_from_start = true;
+    if (f.teleop_sync_wait_s >= 0.0) c.teleop_sync_wait_s = f.teleop_sync_wait_s;
     h.planar = std::make_unique<occ::planar::PlanarNode>(lcm, c);
   }
   if (chosen.count("feedforward")) {
@@ -153,6 +155,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   planar->add_flag("--teleop-sync-from-start", f.teleop_sync_from_start,
                    "wait for the tick-stamped teleop command from the first tick (lockstep)");
+  planar
+      ->add_option("--teleop-sync-wait-s", f.teleop_sync_wait_s,
+                   "override the config's teleop_sync_wait_s")
+      ->check(CLI::Range(0.0, 10.0));
   auto* ff = app.add_option_group("feedforward");
   ff->add_option("--ff-config", f.ff_config, "feedforward config")->capture_default_str();
   ff->add_option("--ff-mode", f.ff_mode, "override the config's mode")

@@ -19,12 +19,14 @@ struct Flags {
   std::string config = "config/planar_control.yaml";
   std::string robot = "config/robot.yaml";
   bool teleop_sync_from_start = false;
+  double teleop_sync_wait_s = -1.0;  // < 0: the config's
 };
 
 int Run(const Flags& flags) {
   const occ::RobotConfig robot = occ::LoadRobotConfig(flags.robot);
   occ::planar::PlanarConfig config = occ::planar::LoadPlanarConfig(flags.config, robot);
   if (flags.teleop_sync_from_start) config.teleop_sync_from_start = true;
+  if (flags.teleop_sync_wait_s >= 0.0) config.teleop_sync_wait_s = flags.teleop_sync_wait_s;
   lcm::LCM lcm(occ::ResolveLcmUrl(flags.lcm_url));
   if (!lcm.good()) {
     spdlog::error("planar_control: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
@@ -46,6 +48,10 @@ int main(int argc, char** argv) {
   app.add_option("--robot", flags.robot, "robot config (geometry)")->capture_default_str();
   app.add_flag("--teleop-sync-from-start", flags.teleop_sync_from_start,
                "wait for the tick-stamped teleop command from the first tick (lockstep graphs)");
+  app.add_option("--teleop-sync-wait-s", flags.teleop_sync_wait_s,
+                 "override the config's teleop_sync_wait_s (lockstep graphs: the simulator's "
+                 "lockstep timeout)")
+      ->check(CLI::Range(0.0, 10.0));
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);
