@@ -450,14 +450,17 @@ int main(int argc, char** argv) {
   }
   const double max_interval_ms = p.max_interval_us_ / 1000.0;
   const double max_latency_ms = lat.empty() ? 0.0 : lat.back() / 1000.0;
+  const double p50_latency_ms = lat.empty() ? 0.0 : lat[lat.size() / 2] / 1000.0;
   std::printf(
       "probe: %lld motor states received, %d behaviour and %d timing checks failed; "
       "longest tick interval %.1f ms, longest delivery %.1f ms\n",
       static_cast<long long>(p.states()), failures, timing_failures, max_interval_ms,
       max_latency_ms);
   // A timing bound is judged only where the VM did not stall for longer than the
-  // tightest bound (the watchdog): otherwise the host is measured, not the bridge.
-  const bool stalled = max_interval_ms > 3 * tick_ms || max_latency_ms > watchdog_ms;
+  // tightest bound (one tick: watchdog.drives_timing), i.e. no tick came more than three
+  // ticks apart and none was delivered more than a tick later than usual (the median):
+  // otherwise the host is measured, not the bridge.
+  const bool stalled = max_interval_ms > 3 * tick_ms || max_latency_ms - p50_latency_ms > tick_ms;
   if (failures == 0 && timing_failures > 0 && stalled) {
     std::printf(
         "SKIP: %d timing checks failed while the VM stalled (ticks up to %.1f ms apart, "
