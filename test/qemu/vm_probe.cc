@@ -306,6 +306,9 @@ int main(int argc, char** argv) {
     Timing("heartbeat.others_follow", e <= follow_tol,
            Fmt("drives 0,1,3 worst error %.4f over 300 ms (bound %.2f)", e, follow_tol));
   }
+  // OCC_CAN_STATUS shows drive 2 lost and the others alive: waited for (up to 1 s), since
+  // a VM stall longer than the heartbeat timeout briefly makes every drive look lost.
+  p.RunUntil([&] { return !p.can().heartbeat_ok[2] && p.can().heartbeat_ok[0]; }, 1000);
   Check("heartbeat.can_status_reports", !p.can().heartbeat_ok[2] && p.can().heartbeat_ok[0],
         std::string("heartbeat_ok = ") + (p.can().heartbeat_ok[0] ? "1" : "0") +
             (p.can().heartbeat_ok[1] ? "1" : "0") + (p.can().heartbeat_ok[2] ? "1" : "0") +
