@@ -34,6 +34,20 @@ bool Finite(const TeleopCommand& c) {
   return std::isfinite(c.linear_speed_m_s) && std::isfinite(c.angular_speed_rad_s);
 }
 
+// Floating-point margins of the stop ramp, in seconds of ramp time. A tick may track the
+// command while age + ramp time exceeds the timeout by at most kTrackSlackS (rounding of
+// the speeds); a ramp step reaches zero when at most kSnapSlackS of ramp time would be
+// left (the residue of summing the steps). kSnapSlackS > kTrackSlackS, so a ramp whose
+// time fits the timeout ends exactly at the tick where the age equals the timeout.
+constexpr double kTrackSlackS = 1e-10;
+constexpr double kSnapSlackS = 1e-9;
+
+// One step of a ramp to zero at `decel` over dt_s.
+double RampToZero(double current, double decel, double dt_s) {
+  if (std::abs(current) <= decel * (dt_s + kSnapSlackS)) return 0.0;
+  return current - std::copysign(decel * dt_s, current);
+}
+
 }  // namespace
 
 PlanarConfig LoadPlanarConfig(const std::string& path, const RobotConfig& robot) {
@@ -69,6 +83,12 @@ double RateLimit(double current, double target, double max_rate, double dt_s) {
   return current + std::clamp(target - current, -step, step);
 }
 
+double StopRampSeconds(const BodySpeed& body, double stop_linear_decel_m_s2,
+                       double stop_angular_decel_rad_s2) {
+  return std::max(std::abs(body.linear_m_s) / stop_linear_decel_m_s2,
+                  std::abs(body.angular_rad_s) / stop_angular_decel_rad_s2);
+}
+
 const char* ToString(CommandState s) {
   switch (s) {
     case CommandState::kNone:
@@ -77,6 +97,8 @@ const char* ToString(CommandState s) {
       return "running";
     case CommandState::kDeadmanReleased:
       return "deadman released";
+    case CommandState::kGoingStale:
+      return "teleop going stale";
     case CommandState::kStale:
       return "stale teleop";
   }
@@ -91,6 +113,7 @@ bool PlanarController::SetCommand(const TeleopCommand& cmd, int64_t arrival_utim
   command_ = cmd;
   has_command_ = true;
   arrival_utime_ = arrival_utime;
+  stopping_early_ = false;
   return true;
 }
 
@@ -108,20 +131,36 @@ PlanarOutput PlanarController::Step(int64_t tick_utime, double dt_s) {
   const double dt = std::clamp(dt_s, 0.0, config_.max_step_s);
   PlanarOutput out;
   out.state = Classify(tick_utime);
+  const int64_t age_us = has_command_ ? tick_utime - arrival_utime_ : -1;
+  out.command_age_s = has_command_ ? 1e-6 * static_cast<double>(age_us) : -1.0;
+  const double stop_lin = config_.stop_linear_decel_m_s2;
+  const double stop_ang = config_.stop_angular_decel_rad_s2;
   if (out.state == CommandState::kActive) {
     const BodySpeed target =
         LimitWheelSpeed({command_.linear_speed_m_s, command_.angular_speed_rad_s},
                         config_.w_front_m, config_.w_rear_m, config_.max_wheel_speed_m_s);
-    body_.linear_m_s =
-        RateLimit(body_.linear_m_s, target.linear_m_s, config_.linear_accel_m_s2, dt);
-    body_.angular_rad_s =
-        RateLimit(body_.angular_rad_s, target.angular_rad_s, config_.angular_accel_rad_s2, dt);
-  } else {
-    body_.linear_m_s = RateLimit(body_.linear_m_s, 0.0, config_.stop_linear_decel_m_s2, dt);
-    body_.angular_rad_s =
-        RateLimit(body_.angular_rad_s, 0.0, config_.stop_angular_decel_rad_s2, dt);
+    const BodySpeed next{
+        RateLimit(body_.linear_m_s, target.linear_m_s, config_.linear_accel_m_s2, dt),
+        RateLimit(body_.angular_rad_s, target.angular_rad_s, config_.angular_accel_rad_s2, dt)};
+    // Tracking this tick is allowed if a stop ramp from `next`, starting at the next tick,
+    // still ends by the timeout: that ramp's first step starts from this tick's time.
+    if (!stopping_early_ && config_.teleop_timeout_s > 0.0 && age_us > 0 &&
+        out.command_age_s + StopRampSeconds(next, stop_lin, stop_ang) >
+            config_.teleop_timeout_s + kTrackSlackS) {
+      stopping_early_ = true;
+    }
+    if (stopping_early_) {
+      out.state = CommandState::kGoingStale;
+    } else {
+      body_ = next;
+    }
+  }
+  if (out.state != CommandState::kActive) {
+    body_.linear_m_s = RampToZero(body_.linear_m_s, stop_lin, dt);
+    body_.angular_rad_s = RampToZero(body_.angular_rad_s, stop_ang, dt);
   }
   out.body = body_;
+  out.stop_ramp_s = StopRampSeconds(body_, stop_lin, stop_ang);
   out.speed_m_s = SkidSteer(body_, config_.w_front_m, config_.w_rear_m);
   const bool moving = body_.linear_m_s != 0.0 || body_.angular_rad_s != 0.0;
   out.enable = out.state == CommandState::kActive || moving;

@@ -31,7 +31,8 @@ struct PlanarConfig {
   // Rate limits when stopping (deadman released, stale or missing command).
   double stop_linear_decel_m_s2 = 0.20;
   double stop_angular_decel_rad_s2 = 2.0;
-  // A command older than this (tick clock) is stale; 0 = never stale.
+  // A command older than this (tick clock) is stale; 0 = never stale. The stop ramp ends by
+  // then: it starts once the command's age plus StopRampSeconds() reaches the timeout.
   double teleop_timeout_s = 0.5;
   // Upper bound on the dt of one step, so a gap in the ticks cannot jump the speeds.
   double max_step_s = 0.05;
@@ -68,13 +69,21 @@ BodySpeed LimitWheelSpeed(const BodySpeed& body, double w_front_m, double w_rear
 // Moves `current` towards `target` by at most max_rate * dt.
 double RateLimit(double current, double target, double max_rate, double dt_s);
 
+// Time the stop ramp needs to bring `body` to zero at the stop decelerations (linear and
+// angular speed ramp together; the slower of the two sets the time).
+double StopRampSeconds(const BodySpeed& body, double stop_linear_decel_m_s2,
+                       double stop_angular_decel_rad_s2);
+
 struct TeleopCommand {
   double linear_speed_m_s = 0.0;
   double angular_speed_rad_s = 0.0;
   bool deadman = false;
 };
 
-enum class CommandState { kNone, kActive, kDeadmanReleased, kStale };
+// kGoingStale: the command is not stale yet, but the stop ramp from the current speeds
+// would not end by the timeout if it started a tick later, so the speeds ramp to zero
+// already (until a fresh command arrives).
+enum class CommandState { kNone, kActive, kDeadmanReleased, kGoingStale, kStale };
 const char* ToString(CommandState s);
 
 struct PlanarOutput {
@@ -82,6 +91,8 @@ struct PlanarOutput {
   BodySpeed body;
   bool enable = false;  // false once stopped for lack of a live command
   CommandState state = CommandState::kNone;
+  double command_age_s = -1.0;  // tick time since the command arrived; < 0 without one
+  double stop_ramp_s = 0.0;     // StopRampSeconds() of `body`
 };
 
 class PlanarController {
@@ -94,6 +105,14 @@ class PlanarController {
   bool SetCommand(const TeleopCommand& cmd, int64_t arrival_utime);
 
   // One tick at tick time `tick_utime`; dt_s is clamped to [0, max_step_s].
+  //
+  // Staleness (teleop_timeout_s > 0): a tick tracks the command only if the stop ramp from
+  // the speeds it would reach still ends by the timeout (age + StopRampSeconds() <=
+  // timeout); else the speeds ramp to zero from this tick on (kGoingStale) until a fresh
+  // command arrives. So the plan is zero at every tick whose command age is at least the
+  // timeout, as long as ticks are at most max_step_s apart. Clamp: a tick with age 0 (the
+  // command arrived for it) always tracks, so if the ramp needs more than the whole
+  // timeout it starts at the first tick with age > 0 and ends after the timeout.
   PlanarOutput Step(int64_t tick_utime, double dt_s);
 
   const PlanarConfig& config() const { return config_; }
@@ -105,6 +124,7 @@ class PlanarController {
   TeleopCommand command_;
   bool has_command_ = false;
   int64_t arrival_utime_ = -1;
+  bool stopping_early_ = false;  // kGoingStale ramp under way; cleared by a new command
   BodySpeed body_;
 };
 

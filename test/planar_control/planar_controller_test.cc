@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "common/config.h"
 
@@ -132,9 +134,11 @@ TEST(PlanarController, AngularSpeedRampsAtItsOwnLimit) {
 TEST(PlanarController, DeadmanReleaseRampsToZeroAtStopDecelerationThenDisables) {
   const PlanarConfig cfg = Config();
   PlanarController pc(cfg);
-  ASSERT_TRUE(pc.SetCommand(Cmd(0.04, 0.0), 0));
   int64_t k = 0;
-  RunTicks(pc, &k, 250);  // 0.5 s: at speed
+  for (; k < 250; ++k) {  // 0.5 s of commands on every tick: at speed
+    ASSERT_TRUE(pc.SetCommand(Cmd(0.04, 0.0), k * kTickUs));
+    pc.Step(k * kTickUs, kDt);
+  }
   ASSERT_TRUE(pc.SetCommand(Cmd(0.04, 0.0, false), k * kTickUs));
   PlanarOutput out = pc.Step(k++ * kTickUs, kDt);
   EXPECT_EQ(out.state, CommandState::kDeadmanReleased);
@@ -146,22 +150,177 @@ TEST(PlanarController, DeadmanReleaseRampsToZeroAtStopDecelerationThenDisables) 
   EXPECT_FALSE(out.enable);
 }
 
-TEST(PlanarController, CommandOlderThanTimeoutInTickTimeGoesStaleAndRampsToZero) {
+TEST(PlanarController, StopRampEndsByTheTimeoutInTickTimeThenTheCommandIsStale) {
   PlanarConfig cfg = Config();
   cfg.teleop_timeout_s = 0.5;
   PlanarController pc(cfg);
   ASSERT_TRUE(pc.SetCommand(Cmd(0.02, 0.0), 0));
   int64_t k = 0;
-  // Ticks 0..250 are within 0.5 s of the arrival at tick time 0.
-  PlanarOutput out = RunTicks(pc, &k, 251);
+  // 0.02 m/s at 0.2 m/s^2 needs 0.1 s: ticks 0..200 (age <= 0.4 s) track the command.
+  PlanarOutput out = RunTicks(pc, &k, 201);
   EXPECT_EQ(out.state, CommandState::kActive);
   EXPECT_DOUBLE_EQ(out.body.linear_m_s, 0.02);
-  out = pc.Step(k++ * kTickUs, kDt);  // 502 ms
-  EXPECT_EQ(out.state, CommandState::kStale);
-  EXPECT_LT(out.body.linear_m_s, 0.02);
-  out = RunTicks(pc, &k, 50);  // 0.02 m/s at 0.2 m/s^2 = 0.1 s
+  out = pc.Step(k++ * kTickUs, kDt);  // 402 ms: the ramp starts
+  EXPECT_EQ(out.state, CommandState::kGoingStale);
+  EXPECT_NEAR(out.body.linear_m_s, 0.02 - cfg.stop_linear_decel_m_s2 * kDt, 1e-12);
+  out = RunTicks(pc, &k, 48);  // 498 ms
+  EXPECT_GT(out.body.linear_m_s, 0.0);
+  out = pc.Step(k++ * kTickUs, kDt);  // 500 ms: not stale yet, already zero
+  EXPECT_EQ(out.state, CommandState::kGoingStale);
   EXPECT_EQ(out.body.linear_m_s, 0.0);
   EXPECT_FALSE(out.enable);
+  out = pc.Step(k++ * kTickUs, kDt);  // 502 ms
+  EXPECT_EQ(out.state, CommandState::kStale);
+  EXPECT_EQ(out.body.linear_m_s, 0.0);
+  EXPECT_FALSE(out.enable);
+}
+
+// A source that publishes every tick (a tick-clock mission) until `last_tick`, then dies;
+// returns the outputs of ticks last_tick + 1 ... last_tick + n.
+std::vector<PlanarOutput> DriveThenDie(PlanarController& pc, const TeleopCommand& cmd,
+                                       int64_t last_tick, int n) {
+  for (int64_t k = 0; k <= last_tick; ++k) {
+    EXPECT_TRUE(pc.SetCommand(cmd, k * kTickUs));
+    pc.Step(k * kTickUs, kDt);
+  }
+  std::vector<PlanarOutput> outs;
+  for (int64_t k = last_tick + 1; k <= last_tick + n; ++k)
+    outs.push_back(pc.Step(k * kTickUs, kDt));
+  return outs;
+}
+
+TEST(PlanarController, PlanIsZeroNoLaterThanTheTickWhereTheAgeEqualsTheTimeout) {
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.5;
+  constexpr int kTimeoutTicks = 250;
+  // (v, omega) commands; the speeds they reach are wheel-limited (LimitWheelSpeed).
+  const std::vector<std::pair<double, double>> cmds = {
+      {0.02, 0.0}, {-0.04, 0.0}, {0.09, 0.0}, {0.1, 0.0}, {0.0, 0.5}, {0.04, -0.3}, {0.03, 0.6}};
+  for (const auto& [v, w] : cmds) {
+    SCOPED_TRACE(testing::Message() << "v=" << v << " omega=" << w);
+    PlanarController pc(cfg);
+    const int64_t last = 1500;  // 3 s of commands: at speed
+    const std::vector<PlanarOutput> outs = DriveThenDie(pc, Cmd(v, w), last, kTimeoutTicks + 50);
+    const BodySpeed steady = LimitWheelSpeed({v, w}, kWf, kWb, cfg.max_wheel_speed_m_s);
+    const double ramp_s =
+        StopRampSeconds(steady, cfg.stop_linear_decel_m_s2, cfg.stop_angular_decel_rad_s2);
+    ASSERT_LE(ramp_s, cfg.teleop_timeout_s + 1e-12);
+    BodySpeed prev = steady;
+    for (size_t i = 0; i < outs.size(); ++i) {
+      const PlanarOutput& out = outs[i];
+      const double age_s = kDt * static_cast<double>(i + 1);
+      SCOPED_TRACE(testing::Message() << "age " << age_s << " s");
+      EXPECT_NEAR(out.command_age_s, age_s, 1e-12);
+      if (age_s <= cfg.teleop_timeout_s - ramp_s + 1e-9) {  // the ramp need not start yet
+        EXPECT_EQ(out.state, CommandState::kActive);
+        EXPECT_DOUBLE_EQ(out.body.linear_m_s, steady.linear_m_s);
+        EXPECT_DOUBLE_EQ(out.body.angular_rad_s, steady.angular_rad_s);
+      }
+      if (static_cast<int>(i + 1) >= kTimeoutTicks) {
+        for (double s : out.speed_m_s) EXPECT_EQ(s, 0.0);
+        EXPECT_FALSE(out.enable);
+        EXPECT_EQ(out.state, static_cast<int>(i + 1) == kTimeoutTicks ? CommandState::kGoingStale
+                                                                      : CommandState::kStale);
+      }
+      // Never faster than the stop decelerations.
+      EXPECT_LE(std::abs(out.body.linear_m_s - prev.linear_m_s),
+                cfg.stop_linear_decel_m_s2 * kDt + 1e-12);
+      EXPECT_LE(std::abs(out.body.angular_rad_s - prev.angular_rad_s),
+                cfg.stop_angular_decel_rad_s2 * kDt + 1e-12);
+      prev = out.body;
+    }
+    // The ramp is no earlier than needed: the tick before the age equals the timeout still
+    // moves.
+    EXPECT_TRUE(outs[kTimeoutTicks - 2].enable);
+  }
+}
+
+TEST(PlanarController, LateButNotStaleCommandsDoNotSlowTheRobot) {
+  // A 20 Hz gamepad (commands 50 ms apart, and gaps of up to 0.25 s) at its full deflection
+  // (config/teleop.yaml: 40 mm/s, 0.5 rad/s): the stop ramp needs at most 0.25 s, so no
+  // command gets old enough to start it.
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.5;
+  for (const BodySpeed cmd : {BodySpeed{0.04, 0.0}, BodySpeed{0.0, 0.5}, BodySpeed{0.04, 0.3}}) {
+    SCOPED_TRACE(testing::Message() << "v=" << cmd.linear_m_s << " omega=" << cmd.angular_rad_s);
+    PlanarController pc(cfg);
+    const BodySpeed steady = LimitWheelSpeed(cmd, kWf, kWb, cfg.max_wheel_speed_m_s);
+    ASSERT_LE(StopRampSeconds(steady, cfg.stop_linear_decel_m_s2, cfg.stop_angular_decel_rad_s2),
+              0.25);
+    int64_t k = 0;
+    const auto send = [&] {
+      ASSERT_TRUE(pc.SetCommand(Cmd(cmd.linear_m_s, cmd.angular_rad_s), k * kTickUs));
+    };
+    for (; k < 1000; ++k) {  // 2 s at 20 Hz: at speed
+      if (k % 25 == 0) send();
+      pc.Step(k * kTickUs, kDt);
+    }
+    // Gaps of 50 ms, 0.1 s, 0.2 s, 0.25 s.
+    for (const int gap : {25, 50, 100, 125, 25}) {
+      send();
+      for (int i = 0; i < gap; ++i, ++k) {
+        const PlanarOutput out = pc.Step(k * kTickUs, kDt);
+        EXPECT_EQ(out.state, CommandState::kActive) << "tick " << k;
+        EXPECT_DOUBLE_EQ(out.body.linear_m_s, steady.linear_m_s) << "tick " << k;
+        EXPECT_DOUBLE_EQ(out.body.angular_rad_s, steady.angular_rad_s) << "tick " << k;
+      }
+    }
+  }
+}
+
+TEST(PlanarController, FreshCommandDuringTheEarlyRampResumesTracking) {
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.5;
+  PlanarController pc(cfg);
+  const std::vector<PlanarOutput> outs = DriveThenDie(pc, Cmd(0.02, 0.1), 500, 220);
+  const PlanarOutput& ramping = outs.back();  // age 0.44 s
+  ASSERT_EQ(ramping.state, CommandState::kGoingStale);
+  ASSERT_LT(ramping.body.linear_m_s, 0.02);
+  ASSERT_GT(ramping.body.linear_m_s, 0.0);
+  int64_t k = 501 + 220;
+  ASSERT_TRUE(pc.SetCommand(Cmd(0.02, 0.1), (k - 1) * kTickUs));  // arrived after the last tick
+  PlanarOutput out = pc.Step(k++ * kTickUs, kDt);
+  EXPECT_EQ(out.state, CommandState::kActive);
+  EXPECT_TRUE(out.enable);
+  // Back up at the usual acceleration limits, not a jump.
+  EXPECT_NEAR(out.body.linear_m_s, ramping.body.linear_m_s + cfg.linear_accel_m_s2 * kDt, 1e-12);
+  EXPECT_NEAR(out.body.angular_rad_s,
+              std::min(0.1, ramping.body.angular_rad_s + cfg.angular_accel_rad_s2 * kDt), 1e-12);
+  // Keeps up with a source publishing every tick.
+  for (int i = 0; i < 200; ++i, ++k) {
+    ASSERT_TRUE(pc.SetCommand(Cmd(0.02, 0.1), k * kTickUs));
+    out = pc.Step(k * kTickUs, kDt);
+    EXPECT_EQ(out.state, CommandState::kActive);
+  }
+  EXPECT_DOUBLE_EQ(out.body.linear_m_s, 0.02);
+  EXPECT_DOUBLE_EQ(out.body.angular_rad_s, 0.1);
+}
+
+TEST(PlanarController, RejectedCommandDoesNotStopTheEarlyRamp) {
+  PlanarController pc(Config());
+  const std::vector<PlanarOutput> outs = DriveThenDie(pc, Cmd(0.02, 0.0), 500, 210);
+  ASSERT_EQ(outs.back().state, CommandState::kGoingStale);
+  EXPECT_FALSE(pc.SetCommand(Cmd(std::nan(""), 0.0), 710 * kTickUs));
+  const PlanarOutput out = pc.Step(711 * kTickUs, kDt);
+  EXPECT_EQ(out.state, CommandState::kGoingStale);
+  EXPECT_LT(out.body.linear_m_s, outs.back().body.linear_m_s);
+}
+
+TEST(PlanarController, RampLongerThanTheTimeoutStartsAtTheFirstTickWithoutAFreshCommand) {
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.5;
+  cfg.stop_linear_decel_m_s2 = 0.02;  // 1 s from 0.02 m/s: longer than the timeout
+  PlanarController pc(cfg);
+  // The source published every tick (age 0), so the command was tracked; the first tick
+  // without a fresh command starts the ramp.
+  const std::vector<PlanarOutput> outs = DriveThenDie(pc, Cmd(0.02, 0.0), 500, 600);
+  EXPECT_EQ(outs[0].state, CommandState::kGoingStale);
+  EXPECT_NEAR(outs[0].body.linear_m_s, 0.02 - 0.02 * kDt, 1e-12);
+  // Clamped: zero 1 s after the last command instead of at the 0.5 s timeout.
+  EXPECT_GT(outs[498].body.linear_m_s, 0.0);
+  EXPECT_EQ(outs[499].body.linear_m_s, 0.0);
+  EXPECT_EQ(outs[249].state, CommandState::kGoingStale);
+  EXPECT_EQ(outs[250].state, CommandState::kStale);
 }
 
 TEST(PlanarController, FreshCommandAfterStaleResumes) {
@@ -182,6 +341,19 @@ TEST(PlanarController, ZeroTimeoutNeverGoesStale) {
   const PlanarOutput out = RunTicks(pc, &k, 5000);  // 10 s
   EXPECT_EQ(out.state, CommandState::kActive);
   EXPECT_DOUBLE_EQ(out.body.linear_m_s, 0.02);
+}
+
+TEST(PlanarController, ZeroTimeoutNeverStartsTheEarlyRamp) {
+  PlanarConfig cfg = Config();
+  cfg.teleop_timeout_s = 0.0;
+  cfg.stop_linear_decel_m_s2 = 0.001;  // a 100 s ramp from 0.1 m/s
+  PlanarController pc(cfg);
+  const std::vector<PlanarOutput> outs = DriveThenDie(pc, Cmd(0.1, 0.5), 1500, 5000);
+  for (const PlanarOutput& out : outs) {
+    ASSERT_EQ(out.state, CommandState::kActive);
+    ASSERT_EQ(out.body.linear_m_s, outs[0].body.linear_m_s);
+  }
+  EXPECT_GT(outs[0].body.linear_m_s, 0.0);
 }
 
 TEST(PlanarController, CommandBeforeFirstTickIsStampedByThatTick) {

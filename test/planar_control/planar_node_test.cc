@@ -70,9 +70,14 @@ TEST_F(PlanarNodeTest, TeleopStalenessFollowsTickTimeNotTeleopUtime) {
   Tick(1, 1000);
   Teleop(0.02, 0.0, true, 999999999999);
   int64_t seq = 2;
-  for (; seq <= 250; ++seq) Tick(seq, 1000 + (seq - 1) * 2000);
+  // The stop ramp from 0.02 m/s takes 0.1 s: at speed until 0.4 s after arrival.
+  for (; seq <= 201; ++seq) Tick(seq, 1000 + (seq - 1) * 2000);
   EXPECT_DOUBLE_EQ(plans_.back().speed_m_s[kFrontLeft], 0.02);
   EXPECT_EQ(node_.counters().stale, 0);
+  for (; seq <= 251; ++seq) Tick(seq, 1000 + (seq - 1) * 2000);  // 0.5 s: zero, not stale
+  EXPECT_EQ(plans_.back().speed_m_s[kFrontLeft], 0.0);
+  EXPECT_EQ(node_.counters().stale, 0);
+  EXPECT_EQ(node_.counters().state, "teleop going stale");
   for (; seq <= 400; ++seq) Tick(seq, 1000 + (seq - 1) * 2000);  // 0.8 s after arrival
   EXPECT_GT(node_.counters().stale, 0);
   EXPECT_EQ(plans_.back().speed_m_s[kFrontLeft], 0.0);
