@@ -102,18 +102,32 @@ void PlanarNode::Process(const occ::wheel_state_t& msg) {
   const occ::wheel_speeds_t plan = ToLcm(out, msg.seq, msg.utime);
   lcm_.publish(channel::kWheelPlan, &plan);
   if (out.state == CommandState::kStale) ++counters_.stale;
-  LogState(out.state);
+  LogState(out);
   counters_.state = ToString(out.state);
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
 }
 
-void PlanarNode::LogState(CommandState state) {
-  if (state == CommandState::kStale) {
-    int64_t suppressed = 0;
+void PlanarNode::LogState(const PlanarOutput& out) {
+  const CommandState state = out.state;
+  const double timeout_s = controller_.config().teleop_timeout_s;
+  int64_t suppressed = 0;
+  if (state == CommandState::kGoingStale) {
+    // Once, when the early stop ramp starts (throttled together with the stale warning).
+    if (last_state_ != CommandState::kGoingStale && stale_log_.Allow(&suppressed)) {
+      spdlog::warn(
+          "planar_control: teleop command going stale: {:.3f} s old, stale at {} s (in "
+          "{:.3f} s); ramping to zero from v={:.4f} m/s, omega={:.4f} rad/s, zero in {:.3f} s"
+          " ({} more suppressed)",
+          out.command_age_s, timeout_s, timeout_s - out.command_age_s, out.body.linear_m_s,
+          out.body.angular_rad_s, out.stop_ramp_s, suppressed);
+    }
+  } else if (state == CommandState::kStale) {
     if (stale_log_.Allow(&suppressed)) {
-      spdlog::warn("planar_control: teleop command older than {} s: ramping to zero",
-                   controller_.config().teleop_timeout_s);
+      spdlog::warn(
+          "planar_control: teleop command older than {} s: stale, ramping to zero ({} more "
+          "suppressed)",
+          timeout_s, suppressed);
     }
   } else if (state != last_state_) {
     spdlog::info("planar_control: {} -> {}", ToString(last_state_), ToString(state));

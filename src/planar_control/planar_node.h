@@ -47,7 +47,7 @@ class PlanarNode {
   void OnTeleop(const occ::teleop_t& msg);
   void OnWheelState(const occ::wheel_state_t& msg);
   void Process(const occ::wheel_state_t& tick);
-  void LogState(CommandState state);
+  void LogState(const PlanarOutput& out);
 
   lcm::LCM& lcm_;
   PlanarController controller_;
