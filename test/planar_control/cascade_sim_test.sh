@@ -5,7 +5,7 @@
 # Usage: cascade_sim_test.sh SCENARIO BIN_DIR PROBE
 #   mission       straight_turn_stop.yaml: distance within 1 %, heading within 5 %, at rest
 #   speed_output  t31_no1_speed_output.yaml (thesis Table 3.1 No.1): v_x agrees with v_f, v_b
-#   teleop_dies   teleop killed mid-run: robot stops after the stale timeout
+#   teleop_dies   teleop killed mid-run: plan zero within the stale timeout, time to rest
 #   planar_dies   planar control killed mid-run: drivetrain holds within 20 ms + one tick
 set -euo pipefail
 scenario=$1 bin=$2 probe=$3

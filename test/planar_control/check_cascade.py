@@ -2,8 +2,8 @@
 """Checks a recorded cascade run (cascade_sim_test.sh) against the issue's criteria.
 
 Bounds come from the spec, not from the run: distance within 1 %, heading within 5 %,
-teleop staleness 0.5 s (config/planar_control.yaml) plus the stop ramp, drivetrain hold
-20 ms (config/drivetrain.yaml) plus one 2 ms tick."""
+plan zero within the teleop stale timeout 0.5 s (config/planar_control.yaml, the stop ramp
+ends by it), drivetrain hold 20 ms (config/drivetrain.yaml) plus one 2 ms tick."""
 import csv
 import math
 import sys
@@ -13,6 +13,7 @@ TELEOP_TIMEOUT_S = 0.5
 STOP_DECEL_M_S2 = 0.2  # planar_control.yaml stop_linear_decel_m_s2
 SETPOINT_TIMEOUT_S = 0.020
 DRIVE_SPEED_M_S = 0.02
+REST_SPEED_M_S = 1e-4  # "at rest" in the reports: 0.5 % of the drive speed
 
 
 def load(path):
@@ -100,23 +101,47 @@ def check_teleop_dies(d):
     plan = load(f"{d}/plan.csv")
     truth = load(f"{d}/truth.csv")
     last_cmd = max(r["utime"] for r in teleop)  # tick-clock stamps (--clock ticks)
-    # Planar control stamps arrival with the newest tick: the last command arrives at or
-    # just after its tick. Stale after the timeout, then a ramp at the stop deceleration.
+    # Planar control stamps arrival with the newest tick, in lockstep the tick the last
+    # command answers. The stop ramp ends by the stale timeout: it starts once the command's
+    # age plus the ramp time from the current speed reaches the timeout.
     ramp_s = DRIVE_SPEED_M_S / STOP_DECEL_M_S2
-    bound = last_cmd + 1e6 * (TELEOP_TIMEOUT_S + ramp_s + 2 * TICK_S)
-    zero = [r for r in plan if r["utime"] > last_cmd and all(r[f"s{i}"] == 0.0 for i in range(4))]
+    bound = last_cmd + 1e6 * TELEOP_TIMEOUT_S
+    after = [r for r in plan if r["utime"] > last_cmd]
+    zero = [r for r in after if all(r[f"s{i}"] == 0.0 for i in range(4))]
     if not zero:
         fail("plan never went to zero after the teleop died")
     t_zero = zero[0]["utime"]
-    moving_before = [r for r in plan if last_cmd < r["utime"] <= last_cmd + 1e6 * TELEOP_TIMEOUT_S
+    ramp_start = last_cmd + 1e6 * (TELEOP_TIMEOUT_S - ramp_s)
+    moving_before = [r for r in after if r["utime"] <= ramp_start
                      and r["s0"] < DRIVE_SPEED_M_S - 1e-12]
     print(f"teleop last command at {last_cmd / 1e6:.3f} s; plan zero after "
-          f"{(t_zero - last_cmd) / 1e3:.1f} ms (bound {(bound - last_cmd) / 1e3:.1f} ms = "
-          f"timeout {TELEOP_TIMEOUT_S * 1e3:.0f} + ramp {ramp_s * 1e3:.0f} + 2 ticks)")
+          f"{(t_zero - last_cmd) / 1e3:.1f} ms (bound: the stale timeout "
+          f"{TELEOP_TIMEOUT_S * 1e3:.0f} ms; the ramp of {ramp_s * 1e3:.0f} ms need not start "
+          f"before {(ramp_start - last_cmd) / 1e3:.0f} ms)")
     if moving_before:
-        fail(f"plan slowed before the stale timeout ({len(moving_before)} ticks)")
+        fail(f"plan slowed before the stop ramp had to start ({len(moving_before)} ticks)")
     if t_zero > bound:
-        fail("plan did not reach zero within timeout + ramp")
+        fail("plan did not reach zero within the stale timeout of the last command")
+    moved_after = [r for r in after if r["utime"] > t_zero
+                   and any(r[f"s{i}"] != 0.0 for i in range(4))]
+    if moved_after:
+        fail(f"plan not zero after it reached zero ({len(moved_after)} ticks)")
+    # When the simulated robot comes to rest (ground truth): the first sample from which on
+    # |speed| stays within REST_SPEED_M_S, with the motion that is left after it.
+    tail = [r for r in truth if r["utime"] >= last_cmd]
+    i_rest = len(tail)
+    while i_rest > 0 and abs(tail[i_rest - 1]["speed_m_s"]) <= REST_SPEED_M_S:
+        i_rest -= 1
+    if i_rest == len(tail):
+        fail("robot never at rest after the teleop died")
+    rest, end = tail[i_rest], tail[-1]
+    moved = math.hypot(end["plane_x_m"] - rest["plane_x_m"], end["plane_y_m"] - rest["plane_y_m"])
+    turned = abs(end["yaw_rad"] - rest["yaw_rad"])
+    print(f"robot at rest (|speed| <= {REST_SPEED_M_S * 1e3:.1f} mm/s from then on, ground truth) "
+          f"{(rest['utime'] - last_cmd) / 1e3:.1f} ms after the last command, "
+          f"{(rest['utime'] - t_zero) / 1e3:.1f} ms after the zero plan; then moved "
+          f"{moved * 1e3:.4f} mm, turned {math.degrees(turned):.4f} deg by the end of the run "
+          f"({(end['utime'] - rest['utime']) / 1e3:.0f} ms later)")
     rest = [r for r in truth if r["utime"] >= t_zero + 300000]
     if not rest:
         fail("run too short after the stop")
