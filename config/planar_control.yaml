@@ -19,7 +19,10 @@ angular_accel_rad_s2: 1.0
 stop_linear_decel_m_s2: 0.20
 stop_angular_decel_rad_s2: 2.0
 
-# A teleop command older than this (tick clock) is stale: ramp to zero. 0 = off.
+# A teleop command older than this (tick clock) is stale. 0 = off. The stop ramp ends by
+# then: it starts when the command's age plus the ramp time from the current speeds (at the
+# decelerations above: 0.1 s from 20 mm/s, 0.5 s from 100 mm/s) reaches the timeout
+# (src/planar_control/README.md).
 teleop_timeout_s: 0.5
 
 # Lockstep with a mission on the tick clock (src/planar_control/README.md): a tick waits at

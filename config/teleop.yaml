@@ -1,8 +1,11 @@
 # Teleop (src/teleop/README.md): gamepad, keyboard and mission sources. SI units.
 
 # Commands per second for the gamepad, the keyboard and --clock wall missions. Planar
-# control treats a command older than its teleop_timeout_s (0.5 s) as stale, so this
-# must stay well above 2 Hz. Tick-clock missions publish on every tick instead.
+# control ramps to zero once a command's age plus the stop ramp time from the current
+# speeds reaches its teleop_timeout_s (0.5 s; src/planar_control/README.md). The ramp takes
+# at most 0.25 s from any gamepad or keyboard command, so this must stay well above 4 Hz;
+# a --clock wall mission at 90 mm/s (0.45 s ramp) needs well above 20 Hz. Tick-clock
+# missions publish on every tick instead.
 publish_rate_hz: 20.0
 
 gamepad:
