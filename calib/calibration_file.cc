@@ -22,20 +22,48 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
+void FeedbackYaml(const FeedbackFit& f, std::ostringstream& y) {
+  y << "feedback:  # occ_feedback --calibration (src/feedback/README.md); calib/README.md\n";
+  y << "  kp_m_s_per_nm: " << Num(f.kp_m_s_per_nm) << "\n";
+  y << "  ki_m_s_per_nm_s: " << Num(f.ki_m_s_per_nm_s) << "\n";
+  y << "  margin_nm: " << Num(f.margin_nm) << "\n";
+  y << "  model: {law: \"fight = G * mismatched travel + c\", crossover_rad_s: "
+    << Num(f.crossover_rad_s) << ", crossover_rule: " << Quote(f.crossover_rule)
+    << ", lag_sum_s: " << Num(f.lag_sum_s) << ", mode_rad_s: " << Num(f.mode_rad_s)
+    << ", zero_rad_s: " << Num(f.zero_rad_s)
+    << ", kp: \"crossover / G\", ki: \"zero * kp\", margin: \"3 residual sigmas\"}\n";
+  const Estimate& g = f.stiffness;
+  y << "  fit: {" << g.key << ": {value: " << Num(g.value) << ", sigma: " << Num(g.sigma)
+    << ", nominal: " << Num(g.nominal) << "}, kp_sigma: " << Num(f.kp_sigma)
+    << ", residual_rms_nm: " << Num(f.rms_nm) << ", noise_nm: " << Num(f.noise_nm)
+    << ", samples: " << f.samples << ", crossings: " << f.crossings << ", note: " << Quote(f.note)
+    << "}\n";
+}
+
 }  // namespace
 
 std::string CalibrationYaml(const CalibrationInputs& in, const RobotConfig& nominal,
-                            const MotorFitResult& motors) {
+                            const MotorFitResult* motors_fit, const FeedbackFit* feedback) {
   std::ostringstream y;
   y << "# Calibration written by ./occ calibrate (calib/README.md). The drivetrain manager reads\n"
-       "# `motors:` (--calibration FILE); `fit:` holds every estimate with its standard\n"
-       "# deviation, and why a constant was not fitted.\n";
+       "# `motors:` (--calibration FILE), the feedback node `feedback:`; `fit:` holds every\n"
+       "# estimate with its standard deviation, and why a constant was not fitted.\n";
   y << "source:\n  robot: " << Quote(in.robot_file) << "\n  logs:\n";
   for (const std::string& l : in.logs) y << "    - " << Quote(l) << "\n";
   if (!in.damaged.empty()) {
     y << "  damaged:\n";
     for (const std::string& d : in.damaged) y << "    - " << Quote(d) << "\n";
   }
+  if (feedback != nullptr && feedback->fitted) {
+    FeedbackYaml(*feedback, y);
+  } else if (feedback != nullptr) {
+    y << "# feedback: " << feedback->note << "\n";
+  }
+  if (motors_fit == nullptr) {
+    y << "# motors: not fitted (no run without obstacles)\n";
+    return y.str();
+  }
+  const MotorFitResult& motors = *motors_fit;
   y << "motors:\n";
   for (const MotorFit& m : motors.motors) {
     y << "  - name: " << m.name << "\n";
@@ -64,11 +92,36 @@ std::string CalibrationYaml(const CalibrationInputs& in, const RobotConfig& nomi
   return y.str();
 }
 
-std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult& motors) {
+std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult* motors_fit,
+                           const FeedbackFit* feedback) {
   std::ostringstream r;
   r << "# Calibration report\n\nRobot file: `" << in.robot_file << "`. Logs:\n\n";
   for (const std::string& l : in.logs) r << "- `" << l << "`\n";
   for (const std::string& d : in.damaged) r << "- damaged, used up to the damage: " << d << "\n";
+  if (feedback != nullptr) {
+    r << "\n## Feedback gain\n\nModel (calib/README.md): per side, the fight torque "
+         "`tau_follower - rho tau_leader = G x + c`, x the follower's commanded travel beyond "
+         "the announced profile's. ";
+    if (feedback->fitted) {
+      const Estimate& g = feedback->stiffness;
+      r << "G = " << Num(g.value) << " ± " << Num(g.sigma) << " N m per m (robot file k/r "
+        << Num(g.nominal) << "), residual RMS " << Num(feedback->rms_nm) << " N m, noise behind "
+        << "the filter " << Num(feedback->noise_nm) << " N m; " << feedback->note << ".\n\n"
+        << "Gains: kp = " << Num(feedback->crossover_rad_s)
+        << " rad/s / G = " << Num(feedback->kp_m_s_per_nm) << " ± " << Num(feedback->kp_sigma)
+        << " m/s per N m, ki = " << Num(feedback->zero_rad_s)
+        << " rad/s · kp = " << Num(feedback->ki_m_s_per_nm_s)
+        << " m/s per N m s, margin = 3 noise sigmas = " << Num(feedback->margin_nm)
+        << " N m.\n\n![fight](calibration_fight.png)\n";
+    } else {
+      r << "\n\n" << feedback->note << "\n";
+    }
+  }
+  if (motors_fit == nullptr) {
+    r << "\nMotors: not fitted (every log is an obstacle run).\n";
+    return r.str();
+  }
+  const MotorFitResult& motors = *motors_fit;
   r << "\nModels (calib/README.md): electrical `V = R i + k_e w` per tick; mechanical "
        "`k_t i = J a + b w + tau_c w/(|w|+w_s)` per 50 ms window on one side of zero speed. "
        "Values ± one standard deviation (covariance of the robust fit, weighted by each "
@@ -112,6 +165,16 @@ std::string MechanicalCsv(const MotorFitResult& motors) {
   for (const MechanicalRow& m : motors.mechanical) {
     c << Num(m.t_s) << "," << m.motor << "," << Num(m.speed_rad_s) << "," << Num(m.accel_rad_s2)
       << "," << Num(m.current_a) << "," << Num(m.current_pred_a) << "\n";
+  }
+  return c.str();
+}
+
+std::string FightCsv(const FeedbackFit& feedback) {
+  std::ostringstream c;
+  c << "t_s,side,travel_m,torque_nm,torque_pred_nm\n";
+  for (const FightRow& f : feedback.rows) {
+    c << Num(f.t_s) << "," << f.side << "," << Num(f.travel_m) << "," << Num(f.torque_nm) << ","
+      << Num(f.predicted_nm) << "\n";
   }
   return c.str();
 }

@@ -1,7 +1,9 @@
-// occ_calibrate: motor constants from recorded runs (calib/README.md).
+// occ_calibrate: motor constants and the feedback gain from recorded runs (calib/README.md).
 //
-//   LOG... (OCC_MOTOR_STATE) --> per-motor Ceres fits --> calibration YAML (drivetrain
-//   --calibration), markdown report, CSV series for the plots
+//   LOG... flat runs (OCC_MOTOR_STATE) --> per-motor Ceres fits ------------.
+//          obstacle runs (+ OCC_OBSTACLE, OCC_WHEEL_STATE, OCC_MOTOR_CMD)   |
+//                --> fight stiffness G --> kp, ki, margin -------------------+--> calibration YAML
+//   (drivetrain and feedback --calibration), markdown report, CSV series for the plots
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,12 +14,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "calib/calibration_file.h"
+#include "calib/feedback_fit.h"
 #include "calib/motor_fit.h"
 #include "calib/run_data.h"
 #include "common/config.h"
 #include "common/lcm_log.h"
+#include "feedback/feedback_config.h"
 
 namespace {
 
@@ -49,15 +54,18 @@ bool Plot(const std::string& python, const std::string& dir) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Fits each motor's resistance, back-EMF and torque constant and friction (the inertia with "
-      "--fit-inertia) from "
-      "recorded runs (lcm-logger logs with OCC_MOTOR_STATE; the calibration mission "
-      "config/missions/calibration.yaml gives a good one). Writes the calibration YAML that "
-      "occ_drivetrain --calibration reads, a markdown report and the CSV series of its plots."};
+      "--fit-inertia) from recorded runs without obstacles (lcm-logger logs with "
+      "OCC_MOTOR_STATE; the calibration mission config/missions/calibration.yaml gives a good "
+      "one), and the feedback gain and margin from runs over obstacles (announcements, wheel "
+      "states and motor commands; best recorded with the feedback off). Writes the calibration "
+      "YAML that occ_drivetrain and occ_feedback --calibration read, a markdown report and the "
+      "CSV series of its plots."};
   std::vector<std::string> logs;
   std::string out = "out/calibration/calibration.yaml", robot_file = "config/robot.yaml";
-  std::string plot_python;
+  std::string plot_python, feedback_config = "config/feedback.yaml";
   bool skip_bad = false, quiet = false;
   occ::calib::MotorFitOptions options;
+  occ::calib::FeedbackFitOptions fb_options;
   app.add_option("logs", logs, "LCM log files")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "calibration YAML to write (report and CSV files beside it)");
   app.add_option("--robot", robot_file, "robot file: start values, bounds, current noise")
@@ -76,8 +84,22 @@ int main(int argc, char** argv) {
   app.add_option("--max-samples", options.max_electrical_samples,
                  "electrical samples per motor (evenly strided beyond)")
       ->check(CLI::Range(100, 100000000));
+  app.add_option("--feedback-config", feedback_config,
+                 "the feedback's config: its torque filter, behind which the margin is set")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--fb-crossover-rad-s", fb_options.crossover_rad_s,
+                 "feedback design: loop crossover G kp (default: 1/(3 T_sum) of the loop's lags, "
+                 "calib/README.md)")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--fb-zero-rad-s", fb_options.zero_rad_s,
+                 "feedback design: PI zero ki/kp (calib/README.md)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.progress = !quiet;
+  fb_options.progress = !quiet;
   try {
     const auto start = std::chrono::steady_clock::now();
     const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
@@ -97,17 +119,32 @@ int main(int argc, char** argv) {
                      runs.back().motor.size());
       }
     }
-    const occ::calib::MotorFitResult fit = occ::calib::FitMotors(runs, robot, options);
+    fb_options.filter_hz = occ::feedback::LoadConfig(feedback_config, robot).filter_hz;
+    // Runs over obstacles load the motors through the springs at the edges: the motor
+    // models hold on flat ground, so those runs feed the feedback fit only.
+    std::vector<occ::calib::RunData> flat, obstacle;
+    for (occ::calib::RunData& r : runs) (r.obstacles.empty() ? flat : obstacle).push_back(r);
+    std::optional<occ::calib::MotorFitResult> fit;
+    if (!flat.empty()) fit = occ::calib::FitMotors(flat, robot, options);
+    std::optional<occ::calib::FeedbackFit> fb;
+    if (!obstacle.empty()) fb = occ::calib::FitFeedback(obstacle, robot, fb_options);
+    const occ::calib::MotorFitResult* motors = fit ? &*fit : nullptr;
+    const occ::calib::FeedbackFit* feedback = fb ? &*fb : nullptr;
     const std::filesystem::path yaml(out);
     const std::filesystem::path dir = yaml.has_parent_path() ? yaml.parent_path() : ".";
     std::filesystem::create_directories(dir);
-    Write(yaml, occ::calib::CalibrationYaml(inputs, robot, fit));
-    Write(dir / "calibration.md", occ::calib::ReportMarkdown(inputs, fit));
-    Write(dir / "calibration_electrical.csv", occ::calib::ElectricalCsv(fit));
-    Write(dir / "calibration_mechanical.csv", occ::calib::MechanicalCsv(fit));
+    Write(yaml, occ::calib::CalibrationYaml(inputs, robot, motors, feedback));
+    Write(dir / "calibration.md", occ::calib::ReportMarkdown(inputs, motors, feedback));
+    if (motors) {
+      Write(dir / "calibration_electrical.csv", occ::calib::ElectricalCsv(*motors));
+      Write(dir / "calibration_mechanical.csv", occ::calib::MechanicalCsv(*motors));
+    }
+    if (feedback) Write(dir / "calibration_fight.csv", occ::calib::FightCsv(*feedback));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const occ::calib::MotorFit& m : fit.motors) {
+    if (!motors) std::printf("motors: not fitted: every log is an obstacle run (no flat run)\n");
+    for (const occ::calib::MotorFit& m :
+         motors ? motors->motors : std::vector<occ::calib::MotorFit>{}) {
       std::printf(
           "%s: R %.4g ohm  k_e %.5g V s/rad  b %.3g N m s/rad  tau_c %.3g N m  J %.3g kg m^2\n",
           m.name.c_str(), m.resistance.value, m.back_emf.value, m.viscous.value, m.coulomb.value,
@@ -115,6 +152,16 @@ int main(int argc, char** argv) {
       for (const occ::calib::Estimate* e : m.All()) {
         if (!e->fitted) std::printf("  %s %s\n", e->key.c_str(), e->note.c_str());
       }
+    }
+    if (feedback && feedback->fitted) {
+      std::printf(
+          "feedback: fight stiffness G %.4g +- %.2g N m per m (robot file k/r %.4g); kp %.4g m/s "
+          "per N m, ki %.4g, margin %.3g N m (%s)\n",
+          feedback->stiffness.value, feedback->stiffness.sigma, feedback->stiffness.nominal,
+          feedback->kp_m_s_per_nm, feedback->ki_m_s_per_nm_s, feedback->margin_nm,
+          feedback->note.c_str());
+    } else if (feedback) {
+      std::printf("feedback: %s\n", feedback->note.c_str());
     }
     std::printf("wrote %s (report %s) in %.2f s\n", yaml.c_str(), (dir / "calibration.md").c_str(),
                 seconds);

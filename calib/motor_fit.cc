@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "calib/solver_util.h"
 #include "common/motor_status.h"
 
 namespace occ::calib {
@@ -135,50 +136,6 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
   }
 }
 
-class Progress : public ceres::IterationCallback {
- public:
-  Progress(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (enabled_) {
-      std::fprintf(stderr, "[calibrate] %s: iteration %d, cost %.6g, change %.3g\n", label_.c_str(),
-                   s.iteration, s.cost, s.cost_change);
-    }
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  std::string label_;
-  bool enabled_;
-};
-
-double Rms(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return v.empty() ? 0.0 : std::sqrt(s / v.size());
-}
-
-// Integrated autocorrelation time of a residual series (Sokal's automatic window): the
-// factor by which correlated residuals shrink the effective number of samples. The
-// covariance assumes independent residuals; sigmas are scaled by its square root.
-double AutocorrelationTime(const std::vector<double>& r) {
-  const size_t n = r.size();
-  if (n < 20) return 1.0;
-  double mean = 0.0;
-  for (double x : r) mean += x / n;
-  double c0 = 0.0;
-  for (double x : r) c0 += (x - mean) * (x - mean);
-  if (!(c0 > 0.0)) return 1.0;
-  double tau = 1.0;
-  const size_t max_lag = std::min<size_t>(n / 4, 2000);
-  for (size_t lag = 1; lag <= max_lag; ++lag) {
-    double c = 0.0;
-    for (size_t k = 0; k + lag < n; ++k) c += (r[k] - mean) * (r[k + lag] - mean);
-    tau += 2.0 * c / c0;
-    if (lag >= 5.0 * tau) break;
-  }
-  return std::max(1.0, tau);
-}
-
 double StdDev(const std::vector<Sample>& s, double Sample::*field) {
   if (s.size() < 2) return 0.0;
   double mean = 0.0;
@@ -187,12 +144,6 @@ double StdDev(const std::vector<Sample>& s, double Sample::*field) {
   double var = 0.0;
   for (const Sample& x : s) var += (x.*field - mean) * (x.*field - mean);
   return std::sqrt(var / (s.size() - 1));
-}
-
-std::string Fmt(const char* format, double a, double b = 0.0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, format, a, b);
-  return buf;
 }
 
 MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector<Window>& windows,

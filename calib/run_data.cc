@@ -30,6 +30,10 @@ RunData ReadRun(const std::string& file, const ReadOptions& options) {
       run.motor.push_back(log.Decode<occ::motor_state_t>());
     } else if (ev->channel == channel::kWheelState) {
       run.wheel.push_back(log.Decode<occ::wheel_state_t>());
+    } else if (ev->channel == channel::kMotorCmd) {
+      run.cmd.push_back(log.Decode<occ::motor_cmd_t>());
+    } else if (ev->channel == channel::kObstacle) {
+      run.obstacles.push_back(log.Decode<occ::obstacle_t>());
     } else if (ev->channel == channel::kFbStatus) {
       run.fb.push_back(log.Decode<occ::feedback_status_t>());
     }
@@ -41,6 +45,7 @@ RunData ReadRun(const std::string& file, const ReadOptions& options) {
   }
   SortUnique(&run.motor);
   SortUnique(&run.wheel);
+  SortUnique(&run.cmd);
   SortUnique(&run.fb);
   return run;
 }

@@ -1,0 +1,296 @@
+#include "calib/feedback_fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "calib/solver_util.h"
+#include "feedforward/feedforward_controller.h"
+#include "feedforward/feedforward_lcm.h"
+
+namespace occ::calib {
+namespace {
+
+constexpr int kSideFront[2] = {kFrontLeft, kFrontRight};
+constexpr int kSideRear[2] = {kRearLeft, kRearRight};
+constexpr size_t kMaxRows = 20000;
+constexpr double kArmingAverageS = 0.05;  // torques at an announcement: mean over ~50 ms
+
+struct Sample {
+  double t_s, travel_m, torque_nm;
+  int side;
+  size_t group;  // crossing and side: its own offset
+};
+
+ff::FeedforwardConfig TableConfig(const RobotConfig& robot) {
+  ff::FeedforwardConfig c;
+  c.mode = ff::Mode::kExact;
+  c.wheel_radius_m = robot.geometry.wheel_radius_m;
+  c.wheel_distance_m = robot.geometry.wheel_distance_m;
+  return c;
+}
+
+// One run: per side, the commanded wheel angles (the motor commands integrated, from the
+// encoders' angles at the first tick) go through that side's own feedforward table, as if
+// both wheels of a pair were the side's; its status gives the leader, the profile's ratio
+// and the follower's travel beyond the geometry's (cam error).
+void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::vector<Sample>* out,
+             size_t* crossings) {
+  if (run.obstacles.empty() || run.wheel.size() < 2 || run.cmd.empty()) return;
+  std::map<int64_t, const occ::motor_cmd_t*> cmd_by_seq;
+  for (const occ::motor_cmd_t& c : run.cmd) cmd_by_seq[c.seq] = &c;
+  const double r = robot.geometry.wheel_radius_m, gear = robot.gear_ratio;
+  const double rotor_wheel = robot.motor.rotor_inertia_kg_m2 * gear * gear;
+  std::unique_ptr<ff::FeedforwardController> table[2];
+  for (auto& t : table) t = std::make_unique<ff::FeedforwardController>(TableConfig(robot));
+  size_t next_obstacle = 0;
+  int direction = 1;
+  const size_t group_base = *groups;
+  int crossing[2] = {-1, -1};
+  std::array<double, kNumWheels> wheel_cmd{}, average{};
+  std::array<double, 2> armed[2] = {};  // front, rear torque at the announcement, per side
+  for (size_t k = 0; k < run.wheel.size(); ++k) {
+    const occ::wheel_state_t& w = run.wheel[k];
+    const double dt = k == 0 ? 0.0 : (w.utime - run.wheel[k - 1].utime) * 1e-6;
+    // The command answering this tick drives the next step (held if it was not recorded).
+    const auto it = cmd_by_seq.find(w.seq);
+    if (it != cmd_by_seq.end()) {
+      for (int i = 0; i < kNumWheels; ++i) {
+        wheel_cmd[i] =
+            it->second->enable ? robot.motor_sign[i] * it->second->velocity_rad_s[i] / gear : 0.0;
+      }
+    }
+    const bool step = k > 0 && dt > 0.0 && dt <= 0.1;
+    bool valid = step;
+    std::array<double, kNumWheels> torque{};
+    for (int i = 0; step && i < kNumWheels; ++i) {
+      const occ::wheel_state_t& prev = run.wheel[k - 1];
+      valid = valid && w.valid[i] && std::isfinite(w.torque_nm[i]) && std::isfinite(w.speed_m_s[i]);
+      // The torque that accelerates the rotor is not the spring's (as the feedback does).
+      torque[i] = w.torque_nm[i] - rotor_wheel * (w.speed_m_s[i] - prev.speed_m_s[i]) / r / dt;
+    }
+    while (next_obstacle < run.obstacles.size() && run.obstacles[next_obstacle].utime <= w.utime) {
+      const ff::Obstacle o = ff::FromLcm(run.obstacles[next_obstacle++]);
+      direction = o.direction >= 0 ? 1 : -1;
+      for (int side = 0; side < 2; ++side) {
+        if (!table[side]->Announce(o).empty()) continue;  // the node rejects it too
+        // The table starts from the encoders as they are: the wind-up the springs hold
+        // now is not in its travel, so its torques are the fight's zero (README).
+        armed[side] = {average[kSideFront[side]], average[kSideRear[side]]};
+        ++crossing[side];
+        if (side == 0) ++*crossings;
+        *groups = std::max(*groups, group_base + 2 * static_cast<size_t>(crossing[side] + 1));
+      }
+    }
+    if (valid) {
+      const double alpha = 1.0 - std::exp(-dt / kArmingAverageS);
+      for (int i = 0; i < kNumWheels; ++i) average[i] += alpha * (torque[i] - average[i]);
+    }
+    if (!valid) continue;
+    for (int side = 0; side < 2; ++side) {
+      const int f = kSideFront[side], b = kSideRear[side];
+      ff::WheelState state;
+      state.angle_rad = {w.angle_rad[f], w.angle_rad[f], w.angle_rad[b], w.angle_rad[b]};
+      state.speed_m_s = {w.speed_m_s[f], w.speed_m_s[f], w.speed_m_s[b], w.speed_m_s[b]};
+      state.valid = {true, true, true, true};
+      ff::WheelSpeeds plan;
+      plan.enable = true;
+      plan.speed_m_s = {wheel_cmd[f] * r, wheel_cmd[f] * r, wheel_cmd[b] * r, wheel_cmd[b] * r};
+      const ff::Output o = table[side]->Step(plan, &state, dt);
+      const ff::Status& s = o.status;
+      if (crossing[side] < 0 || !s.active || !std::isfinite(s.cam_error_m) ||
+          std::abs(plan.speed_m_s[0]) + std::abs(plan.speed_m_s[2]) < 1e-4) {
+        continue;
+      }
+      // Follower torque minus what the leader's wind-up moves the geometry by (README).
+      const double q = s.q_motor_profile;  // physical rear / front
+      const bool front_leads = s.leader == 0;
+      const double rho = front_leads ? q : (q != 0.0 ? 1.0 / q : 0.0);
+      const double tf = torque[f] - armed[side][0], tb = torque[b] - armed[side][1];
+      const double fight = front_leads ? tb - rho * tf : tf - rho * tb;
+      out->push_back({w.utime * 1e-6, direction * s.cam_error_m, fight, side,
+                      group_base + 2 * static_cast<size_t>(crossing[side]) + side});
+    }
+  }
+}
+
+// The white part of one side's residual: tick-to-tick differences within a crossing
+// (slow model errors cancel in them; white noise of sigma s gives differences of s sqrt 2).
+std::vector<double> TickDifferences(const std::vector<Sample>& s, const std::vector<double>& res,
+                                    int side) {
+  std::vector<double> out;
+  size_t last = SIZE_MAX;
+  for (size_t k = 0; k < s.size(); ++k) {
+    if (s[k].side != side) continue;
+    if (last != SIZE_MAX && s[last].group == s[k].group && s[k].t_s - s[last].t_s < 0.1) {
+      out.push_back((res[k] - res[last]) / std::sqrt(2.0));
+    }
+    last = k;
+  }
+  return out;
+}
+
+double RobustSigma(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  auto median = [](std::vector<double>* x) {
+    std::nth_element(x->begin(), x->begin() + x->size() / 2, x->end());
+    return (*x)[x->size() / 2];
+  };
+  const double m = median(&v);
+  for (double& x : v) x = std::abs(x - m);
+  return 1.4826 * median(&v);
+}
+
+}  // namespace
+
+FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& robot,
+                        const FeedbackFitOptions& o) {
+  FeedbackFit fit;
+  fit.zero_rad_s = o.zero_rad_s;
+  fit.stiffness.key = "fight_stiffness_nm_per_m";
+  fit.stiffness.nominal = robot.drivetrain_stiffness_nm_rad / robot.geometry.wheel_radius_m;
+  fit.stiffness.value = fit.stiffness.nominal;
+  std::vector<Sample> samples;
+  size_t groups = 0;
+  for (const RunData& run : runs) {
+    const size_t before = samples.size();
+    Extract(run, robot, &groups, &samples, &fit.crossings);
+    if (samples.size() > before) ++fit.obstacle_runs;
+  }
+  fit.samples = samples.size();
+  // The loop's small lags: the feedback's first-order torque filter; a set-point computed
+  // from tick k's torques reaches the drive with tick k + 1's step and shows in tick k + 2;
+  // the drive's speed loop on the rotor (J_m R / (k_t kp_v)) and its speed filter.
+  std::vector<double> ticks;
+  for (const RunData& run : runs) {
+    for (size_t k = 1; k < run.wheel.size(); ++k) {
+      ticks.push_back((run.wheel[k].utime - run.wheel[k - 1].utime) * 1e-6);
+    }
+  }
+  double tick_s = 0.002;
+  if (!ticks.empty()) {
+    std::nth_element(ticks.begin(), ticks.begin() + ticks.size() / 2, ticks.end());
+    tick_s = ticks[ticks.size() / 2];
+  }
+  const MotorParams& m = robot.motor;
+  fit.lag_filter_s = o.filter_hz > 0.0 ? 1.0 / (2.0 * M_PI * o.filter_hz) : 0.0;
+  fit.lag_ticks_s = 2.0 * tick_s;
+  fit.lag_drive_s = m.rotor_inertia_kg_m2 * m.resistance_ohm /
+                    (m.torque_constant_nm_a * robot.controller.kp_v_s_rad);
+  fit.lag_speed_filter_s = robot.controller.speed_filter_s;
+  fit.lag_sum_s = fit.lag_filter_s + fit.lag_ticks_s + fit.lag_drive_s + fit.lag_speed_filter_s;
+  double lo = 0.0, hi = 0.0;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    lo = k == 0 ? samples[k].travel_m : std::min(lo, samples[k].travel_m);
+    hi = k == 0 ? samples[k].travel_m : std::max(hi, samples[k].travel_m);
+  }
+  fit.travel_span_m = hi - lo;
+  if (samples.size() < 200) {
+    fit.note =
+        Fmt("not fitted: %.0f ticks of obstacle crossings; needs >= 200 (an obstacle run with "
+            "announcements, wheel states and motor commands)",
+            double(samples.size()));
+    return fit;
+  }
+  if (fit.travel_span_m < o.min_travel_span_m) {
+    fit.note =
+        Fmt("not fitted: the drivetrain was wound by %.3f mm at most, needs >= %.2f mm (a run with "
+            "the feedback active keeps the fight too small: record one without it)",
+            fit.travel_span_m * 1e3, o.min_travel_span_m * 1e3);
+    return fit;
+  }
+
+  double g = fit.stiffness.nominal * 1e-3;
+  std::vector<double> offsets(groups, 0.0);
+  double sigma = 0.05;
+  std::vector<double> res(samples.size());
+  ceres::Solver::Summary summary;
+  for (int pass = 0; pass < 2; ++pass) {
+    ceres::Problem problem;
+    for (const Sample& s : samples) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FightResidual, 1, 1, 1>(
+                                   new FightResidual{s.travel_m, s.torque_nm, 1.0 / sigma}),
+                               new ceres::HuberLoss(o.huber_sigmas), &g, &offsets[s.group]);
+    }
+    problem.SetParameterLowerBound(&g, 0, 1e-3);
+    problem.SetParameterUpperBound(&g, 0, 1e3);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = 50;
+    Progress progress("feedback pass " + std::to_string(pass + 1), o.progress);
+    so.callbacks.push_back(&progress);
+    so.update_state_every_iteration = true;
+    ceres::Solve(so, &problem, &summary);
+    fit.iterations += static_cast<int>(summary.iterations.size());
+    for (size_t k = 0; k < samples.size(); ++k) {
+      const Sample& s = samples[k];
+      res[k] = s.torque_nm - g * 1e3 * s.travel_m - offsets[s.group];
+    }
+    sigma = std::max(1e-4, Rms(res));
+    if (pass == 1) {
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      ceres::Covariance cov(co);
+      std::vector<std::pair<const double*, const double*>> blocks = {{&g, &g}};
+      double var = 0.0;
+      if (cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(&g, &g, &var)) {
+        fit.stiffness.sigma =
+            std::sqrt(std::max(0.0, var)) * 1e3 * std::sqrt(AutocorrelationTime(res));
+      }
+    }
+  }
+  fit.rms_nm = Rms(res);
+  // Torque noise behind the feedback's filter: white noise of sigma s at the tick leaves
+  // s sqrt(alpha / (2 - alpha)) behind a first-order filter of gain alpha per tick.
+  std::vector<double> white = TickDifferences(samples, res, 0);
+  const std::vector<double> right = TickDifferences(samples, res, 1);
+  white.insert(white.end(), right.begin(), right.end());
+  const double alpha = 1.0 - std::exp(-2.0 * M_PI * o.filter_hz * tick_s);
+  fit.noise_nm = RobustSigma(white) * std::sqrt(alpha / (2.0 - alpha));
+  fit.stiffness.value = g * 1e3;
+  fit.stiffness.fitted = summary.IsSolutionUsable();
+  if (!fit.stiffness.fitted) {
+    fit.note = "not fitted: the solver failed: " + summary.BriefReport();
+    fit.stiffness.value = fit.stiffness.nominal;
+    return fit;
+  }
+  fit.fitted = true;
+  // The rotor (J_m N^2 at the wheel) on the fitted stiffness (G r at the wheel): the mode
+  // where torque from current stops being the spring's; the crossover stays below it.
+  const double rotor_wheel = m.rotor_inertia_kg_m2 * robot.gear_ratio * robot.gear_ratio;
+  fit.mode_rad_s = std::sqrt(fit.stiffness.value * robot.geometry.wheel_radius_m / rotor_wheel);
+  const double by_lags = 1.0 / (o.lag_ratio * fit.lag_sum_s);
+  const double by_mode = o.mode_ratio * fit.mode_rad_s;
+  if (o.crossover_rad_s > 0.0) {
+    fit.crossover_rad_s = o.crossover_rad_s;
+    fit.crossover_rule = "given";
+  } else if (by_lags <= by_mode) {
+    fit.crossover_rad_s = by_lags;
+    fit.crossover_rule = Fmt("1/(%.0f T_sum), T_sum = %.1f ms", o.lag_ratio, fit.lag_sum_s * 1e3);
+  } else {
+    fit.crossover_rad_s = by_mode;
+    fit.crossover_rule = Fmt("%.2f x the drivetrain mode %.1f rad/s", o.mode_ratio, fit.mode_rad_s);
+  }
+  fit.kp_m_s_per_nm = fit.crossover_rad_s / fit.stiffness.value;
+  fit.kp_sigma = fit.kp_m_s_per_nm * fit.stiffness.sigma / fit.stiffness.value;
+  fit.ki_m_s_per_nm_s = o.zero_rad_s * fit.kp_m_s_per_nm;
+  fit.margin_nm = o.margin_sigmas * fit.noise_nm;
+  fit.note = Fmt("%.0f ticks over ", double(samples.size()), 0.0) + std::to_string(fit.crossings) +
+             " crossings in " + std::to_string(fit.obstacle_runs) + " run(s); wound by up to " +
+             Fmt("%.2f mm", fit.travel_span_m * 1e3);
+  // Every stride-th tick of each side (a plain stride over the interleaved sides aliases).
+  const size_t stride = std::max<size_t>(1, samples.size() / kMaxRows);
+  size_t count[2] = {0, 0};
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const Sample& s = samples[k];
+    if (count[s.side]++ % stride != 0) continue;
+    fit.rows.push_back({s.t_s, s.side, s.travel_m, s.torque_nm, s.torque_nm - res[k]});
+  }
+  return fit;
+}
+
+}  // namespace occ::calib
