@@ -18,7 +18,9 @@ namespace {
 constexpr int kSideFront[2] = {kFrontLeft, kFrontRight};
 constexpr int kSideRear[2] = {kRearLeft, kRearRight};
 constexpr size_t kMaxRows = 20000;
-constexpr double kArmingAverageS = 0.05;  // torques at an announcement: mean over ~50 ms
+constexpr double kArmingAverageS = 0.05;
+constexpr double kLimitFraction = 0.9;  // ticks with a wheel above 90 % of the rating are out  //
+                                        // torques at an announcement: mean over ~50 ms
 
 struct Sample {
   double t_s, travel_m, torque_nm;
@@ -45,6 +47,7 @@ void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::
   for (const occ::motor_cmd_t& c : run.cmd) cmd_by_seq[c.seq] = &c;
   const double r = robot.geometry.wheel_radius_m, gear = robot.gear_ratio;
   const double rotor_wheel = robot.motor.rotor_inertia_kg_m2 * gear * gear;
+  const double rating = robot.wheel_torque_rating_nm;
   std::unique_ptr<ff::FeedforwardController> table[2];
   for (auto& t : table) t = std::make_unique<ff::FeedforwardController>(TableConfig(robot));
   size_t next_obstacle = 0;
@@ -102,7 +105,11 @@ void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::
       plan.speed_m_s = {wheel_cmd[f] * r, wheel_cmd[f] * r, wheel_cmd[b] * r, wheel_cmd[b] * r};
       const ff::Output o = table[side]->Step(plan, &state, dt);
       const ff::Status& s = o.status;
-      if (crossing[side] < 0 || !s.active || !std::isfinite(s.cam_error_m) ||
+      // At the current limit the drive is no longer a speed source: the wind-up goes on
+      // while the torque stays (the plot's knee at the rating).
+      const bool limited = std::abs(w.torque_nm[f]) > kLimitFraction * rating ||
+                           std::abs(w.torque_nm[b]) > kLimitFraction * rating;
+      if (limited || crossing[side] < 0 || !s.active || !std::isfinite(s.cam_error_m) ||
           std::abs(plan.speed_m_s[0]) + std::abs(plan.speed_m_s[2]) < 1e-4) {
         continue;
       }
@@ -198,8 +205,8 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
   }
   if (fit.travel_span_m < o.min_travel_span_m) {
     fit.note =
-        Fmt("not fitted: the drivetrain was wound by %.3f mm at most, needs >= %.2f mm (a run with "
-            "the feedback active keeps the fight too small: record one without it)",
+        Fmt("not fitted: the mismatched travel spans %.3f mm, needs >= %.2f mm (a run with the "
+            "feedback active keeps the fight too small: record one without it)",
             fit.travel_span_m * 1e3, o.min_travel_span_m * 1e3);
     return fit;
   }
@@ -280,8 +287,8 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
   fit.ki_m_s_per_nm_s = o.zero_rad_s * fit.kp_m_s_per_nm;
   fit.margin_nm = o.margin_sigmas * fit.noise_nm;
   fit.note = Fmt("%.0f ticks over ", double(samples.size()), 0.0) + std::to_string(fit.crossings) +
-             " crossings in " + std::to_string(fit.obstacle_runs) + " run(s); wound by up to " +
-             Fmt("%.2f mm", fit.travel_span_m * 1e3);
+             " crossings in " + std::to_string(fit.obstacle_runs) +
+             " run(s); mismatched travel spans " + Fmt("%.2f mm", fit.travel_span_m * 1e3);
   // Every stride-th tick of each side (a plain stride over the interleaved sides aliases).
   const size_t stride = std::max<size_t>(1, samples.size() / kMaxRows);
   size_t count[2] = {0, 0};

@@ -12,9 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "calib/feedback_fit.h"
 #include "calib/motor_fit.h"
 #include "calib/run_data.h"
 #include "common/lcm_log.h"
+#include "feedforward/feedforward_controller.h"
+#include "kinematics/configuration.h"
+#include "kinematics/profile.h"
 #include "occ/motor_state_t.hpp"
 #include "occ/wheel_state_t.hpp"
 
@@ -65,6 +69,16 @@ TEST(CalibrationResiduals, MechanicalJacobianMatchesNumericDifferentiation) {
         0.1 * u(rng), 800.0 * u(rng), u(rng), 900.0 * u(rng), 1e-4 * u(rng), 700.0});
     ExpectJacobianMatchesNumeric(
         cost, {{13.4 + u(rng)}, {1.0 + 0.5 * u(rng)}, {1.1 + 0.5 * u(rng)}, {4.0 + u(rng)}});
+  }
+}
+
+TEST(CalibrationResiduals, FightJacobianMatchesNumericDifferentiation) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    ceres::AutoDiffCostFunction<FightResidual, 1, 1, 1> cost(
+        new FightResidual{4e-3 * u(rng), 4.0 * u(rng), 20.0});
+    ExpectJacobianMatchesNumeric(cost, {{1.0 + 0.5 * u(rng)}, {0.2 * u(rng)}});
   }
 }
 
@@ -133,6 +147,96 @@ TEST(CalibrationExcitation, VaryingSpeedFitsTheElectricalModelExactly) {
     EXPECT_NEAR(m.back_emf.value, 0.0134, 0.0134 * 1e-3);
   }
   fs::remove(log);
+}
+
+// A crossing of a concave 135° edge at 10 mm/s whose wheels follow the profile exactly
+// plus a wind-up of their springs (stiffness g * r at the wheel): encoder angle = profile
+// angle + wind-up, torque = spring torque + the rotor's acceleration torque. The wind-up
+// is already non-zero when the edge is announced. `amplitude` scales it (0: no fight).
+// The fit's model is linear in the leader's wind-up (its position on the profile is read
+// from its encoder): exact to the first order, hence the 0.1 % bound.
+RunData SyntheticCrossing(double g_nm_per_m, double amplitude) {
+  const RobotConfig robot;
+  const double r = robot.geometry.wheel_radius_m, dt = 0.002, v = 0.010;
+  const double rotor_wheel = robot.motor.rotor_inertia_kg_m2 * robot.gear_ratio * robot.gear_ratio;
+  ff::Obstacle o;
+  o.kind = "concave";
+  o.gamma_deg = 135.0;
+  o.distance_m = 0.05;
+  const kin::OffsetPath path(kin::ProfileFromSpec(ff::FeedforwardController::SpecOf(o)), r);
+  const kin::ConfigurationTable table =
+      kin::ConfigurationTable::Build(path, robot.geometry.wheel_distance_m, 1e-4);
+  RunData run;
+  run.file = "synthetic";
+  std::array<double, 4> previous_speed{};
+  std::array<double, 4> previous_angle{};
+  const int ticks = static_cast<int>(0.25 / v / dt);
+  for (int k = 0; k < ticks; ++k) {
+    const double t = k * dt, s = -0.08 + v * t;
+    const kin::Configuration c = table.At(s);
+    occ::wheel_state_t w{};
+    w.utime = 1000000 + 2000 * int64_t{k};
+    w.seq = k;
+    for (int i = 0; i < 4; ++i) {
+      // Constant until the announcement, then up to +-0.5 mm of mismatched travel.
+      const double ta = 0.03 / v, phase = t > ta ? 2.0 * M_PI * 0.1 * (t - ta) : 0.0;
+      const double windup =
+          amplitude * (0.004 * (i + 1) + 0.01 * std::sin(phase * (1.0 + 0.3 * i)));
+      w.angle_rad[i] = (IsFront(i) ? c.motor_front_rad : c.motor_rear_rad) + windup;
+      w.speed_m_s[i] = k == 0 ? v : (w.angle_rad[i] - previous_angle[i]) / dt * r;
+      const double accel = k == 0 ? 0.0 : (w.speed_m_s[i] - previous_speed[i]) / r / dt;
+      w.torque_nm[i] = g_nm_per_m * r * windup + rotor_wheel * accel;
+      w.valid[i] = true;
+      previous_angle[i] = w.angle_rad[i];
+      previous_speed[i] = w.speed_m_s[i];
+    }
+    run.wheel.push_back(w);
+    occ::motor_cmd_t cmd{};
+    cmd.utime = w.utime;
+    cmd.seq = w.seq;
+    cmd.enable = true;
+    for (int i = 0; i < 4; ++i)
+      cmd.velocity_rad_s[i] = robot.motor_sign[i] * v / r * robot.gear_ratio;
+    run.cmd.push_back(cmd);
+    if (k == static_cast<int>(0.03 / v / dt)) {  // the front is 50 mm before the edge
+      occ::obstacle_t a{};
+      a.utime = w.utime;
+      a.source = "test";
+      a.kind = o.kind;
+      a.gamma_deg = o.gamma_deg;
+      a.distance_m = o.distance_m;
+      a.direction = 1;
+      run.obstacles.push_back(a);
+    }
+  }
+  return run;
+}
+
+TEST(CalibrationFeedback, RecoversTheFightStiffnessOfASyntheticCrossing) {
+  FeedbackFitOptions o;
+  o.progress = false;
+  const FeedbackFit fit = FitFeedback({SyntheticCrossing(900.0, 1.0)}, RobotConfig{}, o);
+  ASSERT_TRUE(fit.fitted) << fit.note;
+  EXPECT_EQ(fit.crossings, 1u);
+  std::printf("G %.2f (truth 900), residual RMS %.4f N m\n", fit.stiffness.value, fit.rms_nm);
+  EXPECT_NEAR(fit.stiffness.value, 900.0, 900.0 * 1e-3);
+  EXPECT_NEAR(fit.kp_m_s_per_nm, fit.crossover_rad_s / fit.stiffness.value, 1e-12);
+  EXPECT_NEAR(fit.ki_m_s_per_nm_s, o.zero_rad_s * fit.kp_m_s_per_nm, 1e-12);
+  EXPECT_LT(fit.rms_nm, 0.01);
+}
+
+TEST(CalibrationFeedback, NoFightOrNoObstacleIsNotFittedWithTheReason) {
+  FeedbackFitOptions o;
+  o.progress = false;
+  const FeedbackFit flat = FitFeedback({SyntheticCrossing(900.0, 0.0)}, RobotConfig{}, o);
+  EXPECT_FALSE(flat.fitted);
+  EXPECT_NE(flat.note.find("mismatched travel spans 0.000 mm"), std::string::npos) << flat.note;
+  RunData none = SyntheticCrossing(900.0, 1.0);
+  none.obstacles.clear();
+  const FeedbackFit no_obstacle = FitFeedback({none}, RobotConfig{}, o);
+  EXPECT_FALSE(no_obstacle.fitted);
+  EXPECT_NE(no_obstacle.note.find("0 ticks of obstacle crossings"), std::string::npos)
+      << no_obstacle.note;
 }
 
 TEST(CalibrationLogs, TruncatedLogNamesFileAndOffsetAndSkipBadUsesTheRest) {

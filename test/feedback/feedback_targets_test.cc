@@ -11,83 +11,27 @@
 // limit at the exact ratio too (common mode). Both are stated beside the absolute peaks.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <map>
 #include <string>
 
-#include "compose/composition.h"
-#include "sim/physics/run.h"
+#include "targets.h"
 
 namespace occ::compose {
 namespace {
 
-constexpr double kMaxTime_s = 200.0;
-
-Stages Uncontrolled() { return Stages{}; }
-Stages FbThesis() { return Stages{false, ff::Mode::kExact, true, feedback::Mode::kThesis}; }
-Stages FbDefault() { return Stages{false, ff::Mode::kExact, true, feedback::Mode::kDefault}; }
-Stages FfFb() { return Stages{true, ff::Mode::kExact, true, feedback::Mode::kDefault}; }
+using namespace targets;  // NOLINT: the shared run helpers and track names
 
 struct Perturbation {
   double radius_scale = 1.0;
   double angle_error_deg = 0.0;
 };
 
-// The figures behind the assertions, in the test log (peak, absolute peak, fight per edge).
-void Print(const char* name, const RunResult& r) {
-  std::printf("%-14s slip %+.3f %%", name, 100.0 * r.slip);
-  for (const EdgeResult& e : r.edges) {
-    if (e.measures) {
-      std::printf(" | peak %.3f abs %.3f fight %.3f", e.measures->edge_peak_nm,
-                  e.measures->peak_abs_nm, e.measures->fight_nm);
-    }
-  }
-  std::printf("\n");
+// The simulated robot's wheel radius and the announced angles differ from the controllers'.
+Edit Perturbed(const Perturbation& p) {
+  return [p](ComposeConfig* c) {
+    c->sim_robot.geometry.wheel_radius_m *= p.radius_scale;
+    c->announced_angle_error_deg = p.angle_error_deg;
+  };
 }
-
-RunResult RunMode(const std::string& track, const Stages& stages, const Perturbation& p = {}) {
-  ComposeConfig c = LoadComposeConfig(".", track, stages);
-  c.sim_robot.geometry.wheel_radius_m *= p.radius_scale;
-  c.announced_angle_error_deg = p.angle_error_deg;
-  Composition composition(c);
-  RunResult r = Run(&composition, kMaxTime_s);
-  Print(track.c_str(), r);
-  EXPECT_EQ(composition.rejected_announcements(), 0) << track;
-  EXPECT_TRUE(r.finished) << track;
-  EXPECT_EQ(r.edges.size(), 3u);
-  for (const EdgeResult& e : r.edges) EXPECT_TRUE(e.measures.has_value());
-  return r;
-}
-
-const sim::EdgeMeasures& Edge(const RunResult& r, int i) { return *r.edges.at(i).measures; }
-
-double PeakReduction(const RunResult& run, const RunResult& ref, int i) {
-  return sim::Reduction(Edge(run, i).edge_peak_nm, Edge(ref, i).edge_peak_nm);
-}
-double FightReduction(const RunResult& run, const RunResult& ref, int i) {
-  return sim::Reduction(Edge(run, i).fight_nm, Edge(ref, i).fight_nm);
-}
-double AbsPeakReduction(const RunResult& run, const RunResult& ref, int i) {
-  return sim::Reduction(Edge(run, i).peak_abs_nm, Edge(ref, i).peak_abs_nm);
-}
-
-// The exact-ratio drive of the simulator alone (ground truth q_m): the common-mode part.
-std::vector<sim::EdgeMeasures> ExactRatio(const std::string& track) {
-  const ComposeConfig c = LoadComposeConfig(".", track, Stages{});
-  sim::Simulator sim(c.sim_robot, c.track, c.sim);
-  const sim::RunResult r =
-      sim::RunTrack(&sim, sim::Drive::kExactRatio, c.track.drive_speed_m_s, kMaxTime_s);
-  std::vector<sim::EdgeMeasures> out;
-  for (const auto& span : sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m)) {
-    out.push_back(*sim::MeasureEdge(r.samples, {span.begin_s_m, span.end_s_m}));
-  }
-  return out;
-}
-
-constexpr int kConcave1 = 0, kApex = 1, kConcave2 = 2;
-const char* kHorizontal = "sim/tracks/reference.yaml";
-const char* kUp = "sim/tracks/reference_wall_up.yaml";
-const char* kDown = "sim/tracks/reference_wall_down.yaml";
 
 TEST(FeedbackTargets, HorizontalDefaultRemovesTheFightAtTheConcaveEdgeAndTheApex) {
   const RunResult none = RunMode(kHorizontal, Uncontrolled());
@@ -152,8 +96,8 @@ TEST(FeedbackTargets, VerticalUpTheApexPeakIsCommonModeAtTheCurrentLimit) {
 TEST(FeedbackTargets, FivePercentRadiusAndFiveDegreeAngleErrors) {
   for (double scale : {1.05, 0.95}) {
     const Perturbation p{scale, -5.0};
-    const RunResult none = RunMode(kHorizontal, Uncontrolled(), p);
-    const RunResult fffb = RunMode(kHorizontal, FfFb(), p);
+    const RunResult none = RunMode(kHorizontal, Uncontrolled(), Perturbed(p));
+    const RunResult fffb = RunMode(kHorizontal, FfFb(), Perturbed(p));
     for (int i : {kConcave1, kApex}) {
       EXPECT_GE(PeakReduction(fffb, none, i), 0.60) << "radius x" << scale << " edge " << i;
     }
