@@ -6,9 +6,10 @@ thesis:                # App. C.2, in wheel units
   margin_nm: 0.3
   delta_vel_m_s_per_nm: 0.002
 default:
-  # The loop (src/feedback/README.md): side torque difference e ≈ k/r · ∫ mismatch dt with
-  # k/r = 40 N m/rad / 0.03 m = 1333 N m per m/s of mismatch, so kp sets the crossover
-  # k/r · kp and ki/kp the PI zero.
+  # The loop (src/feedback/README.md): side torque difference e ≈ G · ∫ mismatch dt with
+  # G ≈ 973 N m per m/s of mismatch (identified by ./occ calibrate from an obstacle run;
+  # 40 N m/rad / 0.03 m = 1333 for the spring alone), so kp sets the crossover G · kp and
+  # ki/kp the PI zero. A calibration file (--calibration) replaces kp, ki and margin.
   kp_m_s_per_nm: 0.02        # speed difference per N m of side torque difference
   ki_m_s_per_nm_s: 0.8       # speed difference per N m s
   margin_nm: 0.05            # deadband: torque noise floor
