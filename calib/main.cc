@@ -81,6 +81,10 @@ int main(int argc, char** argv) {
   app.add_option("--min-speed-rad-s", options.min_speed_rad_s,
                  "mechanical windows stay above this motor speed")
       ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--electrical-window-ticks", options.electrical_window_ticks,
+                 "electrical samples are means over this many ticks (calib/README.md)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_option("--max-samples", options.max_electrical_samples,
                  "electrical samples per motor (evenly strided beyond)")
       ->check(CLI::Range(100, 100000000));

@@ -74,7 +74,22 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
     const occ::motor_state_t& first = m.front();
     std::vector<Sample> seg;  // consecutive samples of the current stretch
     auto flush = [&]() {
-      samples->insert(samples->end(), seg.begin(), seg.end());
+      // Electrical samples: means over short windows (README: the speed inside a tick is
+      // not the central difference; over a window the position difference is exact and
+      // the drive's fast current ripple averages out).
+      const int we = std::max(1, o.electrical_window_ticks);
+      for (size_t k0 = 0; k0 + we <= seg.size(); k0 += we) {
+        Sample mean{};
+        for (int k = 0; k < we; ++k) {
+          const Sample& x = seg[k0 + k];
+          mean.t_s += x.t_s / we;
+          mean.voltage_v += x.voltage_v / we;
+          mean.current_a += x.current_a / we;
+          mean.speed_rad_s += x.speed_rad_s / we;
+          mean.fight_nm += x.fight_nm / we;
+        }
+        samples->push_back(mean);
+      }
       const int w = o.window_ticks;
       for (size_t k0 = 0; k0 + w < seg.size(); k0 += w) {
         const Sample& a = seg[k0];
@@ -252,7 +267,9 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
         Fmt("not fitted: %.0f windows accelerating >= %.0f rad/s^2, needs >= 20 (speed steps)",
             double(accel_windows), kMinAccelRadS2);
   }
-  const double tick_s = all_samples.size() > 1 ? all_samples[1].t_s - all_samples[0].t_s : 0.002;
+  const double tick_s = all_samples.size() > 1 ? (all_samples[1].t_s - all_samples[0].t_s) /
+                                                     std::max(1, o.electrical_window_ticks)
+                                               : 0.002;
   fit.inductance.note =
       Fmt("not fitted: the electrical time constant L/R = %.0f us is far below the "
           "%.1f ms tick, so the current has settled at every sample",
@@ -262,8 +279,10 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
   double p_r = fit.resistance.value, p_ke = fit.back_emf.value * 1e3;
   double p_b = fit.viscous.value * 1e6, p_tc = fit.coulomb.value * 1e3,
          p_j = fit.inertia.value * 1e7;
-  double sigma_e = nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005;
-  double sigma_m = sigma_e / std::sqrt(double(o.window_ticks));
+  double sigma_e = (nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005) /
+                   std::sqrt(double(std::max(1, o.electrical_window_ticks)));
+  double sigma_m = (nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005) /
+                   std::sqrt(double(o.window_ticks));
   ceres::Solver::Summary summary;
   std::vector<double> e_res, m_res;
   for (int pass = 0; pass < 2; ++pass) {

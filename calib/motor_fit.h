@@ -30,6 +30,7 @@ struct MotorFitOptions {
   double min_speed_rad_s = 150.0;         // mechanical windows stay above this |w|
   int window_ticks = 25;                  // ticks per mechanical window (50 ms at 500 Hz)
   double max_accel_rad_s2 = 300.0;        // quasi-static windows only (README: step transients)
+  int electrical_window_ticks = 10;       // electrical samples: means over this many ticks
   size_t max_electrical_samples = 40000;  // per motor; evenly strided beyond this
   double huber_sigmas = 3.0;              // robust loss: quadratic within 3 sigma
   bool fit_inertia = false;               // README: biased on the ground, off by default

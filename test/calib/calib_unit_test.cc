@@ -111,7 +111,8 @@ fs::path WriteLog(const std::string& name, bool constant_speed) {
     for (int i = 0; i < 4; ++i) {
       m.position_rad[i] = p;
       m.velocity_rad_s[i] = w;
-      m.current_a[i] = 0.08 + 0.05 * std::sin(0.7 * k + i);
+      // Current varying over ~0.3 s: the electrical fit uses 10-tick means.
+      m.current_a[i] = 0.08 + 0.05 * std::sin(0.02 * k + i);
       m.voltage_v[i] = 4.1 * m.current_a[i] + 0.0134 * w;
       m.status[i] = 1;
     }
