@@ -144,7 +144,7 @@ TEST(FeedbackCalibrationInTheSimulator, FittedGainIsNearTheSweepBestAndMeetsTheT
     }
     EXPECT_LE(std::abs(fbr.slip), 0.001);
   }
-  fs::remove_all(dir);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure: the run and its logs
 }
 
 }  // namespace

@@ -131,6 +131,7 @@ TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndCoulombWit
       }
     }
   }
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure: the run and its logs
 }
 
 }  // namespace
