@@ -80,6 +80,8 @@ struct Simulator::Impl {
   // longitudinal offset from the COM.
   std::array<bool, kNumWheels> front{};
   std::array<double, kNumWheels> side{}, lateral_m{}, longitudinal_m{};
+  std::array<double, kNumWheels>
+      side_lateral_m{};  // side * lateral_m, lever of the traction in yaw
 
   State x{};
   double plane_x_m = 0.0, plane_y_m = 0.0;  // from the yaw, midpoint rule per substep
@@ -177,6 +179,7 @@ Simulator::Impl::Impl(const RobotConfig& r, const Track& t, const SimOptions& o)
     side[i] = IsLeft(i) ? -1.0 : 1.0;
     lateral_m[i] = front[i] ? r.geometry.w_front_m : r.geometry.w_rear_m;
     longitudinal_m[i] = front[i] ? r.geometry.l_front_m : -r.geometry.l_rear_m;
+    side_lateral_m[i] = side[i] * lateral_m[i];
   }
   tick_ns = ToNs(o.tick_s);
   control_ns = ToNs(1.0 / r.controller.rate_hz);
@@ -297,36 +300,47 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
   const double sd = s[kSigmaDot], yaw_rate = s[kYawRate];
   const double pitch_rate = jac.dpitch * sd;
   const Constants& q = constants;
+  // Ground speed of each wheel and the creep law's speed-dependent factors. Without yaw
+  // both wheels of a pair have the same ground speed: one sqrt per pair. Computed for all
+  // wheels first so that the two pairs' square roots and divisions overlap.
+  std::array<double, kNumWheels> v{}, inv_compliance{}, creep{}, rolling_sign{};
+  for (int i = 0; i < kNumWheels; ++i) {
+    v[i] = (front[i] ? jac.ds_front : jac.ds_rear) * sd + side_lateral_m[i] * yaw_rate;
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    if ((i == 1 || i == 3) && yaw_rate == 0.0) {  // the pair's first wheel (0 or 2) has them
+      inv_compliance[i] = inv_compliance[i - 1];
+      creep[i] = creep[i - 1];
+      rolling_sign[i] = rolling_sign[i - 1];
+      continue;
+    }
+    // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
+    const double inv_speed = 1.0 / std::sqrt(v[i] * v[i] + q.creep_speed2);
+    rolling_sign[i] =
+        q.shared_sqrt ? v[i] * inv_speed : Smooth(v[i], robot.contact.rolling_smoothing_m_s);
+    creep[i] = q.creep * inv_speed;
+    inv_compliance[i] = 1.0 / (q.r * creep[i] + q.c_over_r);
+  }
   double q_sigma = robot.mass_kg * gravity.dot(jac.dcom);
   double q_yaw = 0.0;
   double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
-  double inv_speed = 0.0, rolling_sign = 0.0, creep = 0.0, inv_compliance = 0.0;
   // Wheel order FL, FR, RR, RL: 0/1 are the front pair, 2/3 the rear pair.
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorConstants& m = q.motor[i];
     const double jac_i = front[i] ? jac.ds_front : jac.ds_rear;
-    const double v = jac_i * sd + side[i] * lateral_m[i] * yaw_rate;
     const double omega = s[kOmega + i];
     const double normal = normal_n[i];
-    // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
-    // Without yaw both wheels of a pair have the same ground speed: one sqrt per pair.
-    if (i == 0 || i == 2 || yaw_rate != 0.0) {
-      inv_speed = 1.0 / std::sqrt(v * v + q.creep_speed2);
-      rolling_sign = q.shared_sqrt ? v * inv_speed : Smooth(v, robot.contact.rolling_smoothing_m_s);
-      creep = q.creep * inv_speed;
-      inv_compliance = 1.0 / (q.r * creep + q.c_over_r);
-    }
-    const double rolling = q.rolling * normal * rolling_sign;
-    const double a = q.k * s[kDelta + i] + q.c * (omega * q.inv_gear - pitch_rate - v * q.inv_r);
-    double slip = (a - q.r * rolling) * inv_compliance;
-    double traction = creep * slip;
+    const double rolling = q.rolling * normal * rolling_sign[i];
+    const double a = q.k * s[kDelta + i] + q.c * (omega * q.inv_gear - pitch_rate - v[i] * q.inv_r);
+    double slip = (a - q.r * rolling) * inv_compliance[i];
+    double traction = creep[i] * slip;
     const double limit = q.mu * normal;
     if (std::abs(traction) > limit) {
       traction = std::copysign(limit, slip);
       slip = (a - q.r * (traction + rolling)) * q.r_over_c;
     }
     const double spring = q.r * (traction + rolling);
-    const double wheel_rate = (v + slip) * q.inv_r + pitch_rate;
+    const double wheel_rate = (v[i] + slip) * q.inv_r + pitch_rate;
     const double windup_rate = omega * q.inv_gear - wheel_rate;
     const double current = (voltage_v[i] - m.ke * omega) * m.inv_resistance + transient_mean_a[i];
     // Gear efficiency in both power directions, blended smoothly around zero power.
@@ -337,9 +351,9 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
     (*d)[kAlpha + i] = omega;
     (*d)[kOmega + i] = (m.kt * current - friction - load) * m.inv_inertia;
     (*d)[kDelta + i] = windup_rate;
-    (*d)[kPath + i] = std::abs(v);
+    (*d)[kPath + i] = std::abs(v[i]);
     q_sigma += traction * jac_i + jac.dpitch * spring;
-    q_yaw += traction * side[i] * lateral_m[i];
+    q_yaw += traction * side_lateral_m[i];
     if (yaw_rate != 0.0) {
       const double v_lateral = yaw_rate * longitudinal_m[i];
       const double lateral = -q.mu * normal * Smooth(v_lateral, q.lateral_smoothing);
@@ -352,14 +366,14 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
     p_gear += power * (factor - 1.0);
     p_damp += q.c * windup_rate * windup_rate;
     p_slip += traction * slip;
-    p_roll += rolling * (v + slip);
+    p_roll += rolling * (v[i] + slip);
     if (out != nullptr) {
       out->traction_n[i] = traction;
       out->rolling_n[i] = rolling;
       out->spring_nm[i] = spring;
       out->slip_m_s[i] = slip;
       out->current_a[i] = current;
-      out->ground_speed_m_s[i] = v;
+      out->ground_speed_m_s[i] = v[i];
     }
   }
   const double sigma_ddot = (q_sigma - 0.5 * jac.dmass_kg_m * sd * sd) * jac.inv_mass_1_kg;
