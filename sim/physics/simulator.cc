@@ -48,20 +48,18 @@ struct WheelForces {
 
 constexpr int kGaussianTableBits = 16;
 
-// Per-motor constants of the hot loop (reciprocals precomputed).
-struct MotorConstants {
-  double inv_resistance, resistance, ke, kt, inv_inertia, viscous, coulomb;
-  double eta_mean, eta_half_gap;  // (1/eta + eta)/2, (1/eta - eta)/2
-};
-
+// Constants of the hot loop (reciprocals precomputed). The per-motor ones are one array
+// per quantity, indexed by wheel, so that the loops over the four motors in Derivative()
+// can run two motors at a time.
+using PerWheel = std::array<double, kNumWheels>;
 struct Constants {
   double r, inv_r, inv_gear, k, c, c_over_r, r_over_c;
   double creep, creep_speed2, rolling, mu, power_smoothing, coulomb_smoothing;
   double lateral_smoothing, inv_yaw_inertia;
-  bool shared_sqrt;
-  double counts_per_rad,
-      rad_per_count;  // rolling smoothing == creep minimum speed: one sqrt serves both
-  std::array<MotorConstants, kNumWheels> motor;
+  bool shared_sqrt;  // rolling smoothing == creep minimum speed: one sqrt serves both
+  double counts_per_rad, rad_per_count;
+  PerWheel inv_resistance, resistance, ke, kt, inv_inertia, viscous, coulomb;
+  PerWheel eta_mean, eta_half_gap;  // (1/eta + eta)/2, (1/eta - eta)/2
 };
 
 }  // namespace
@@ -239,16 +237,15 @@ void Simulator::Impl::PrecomputeConstants() {
   q.counts_per_rad = 1.0 / q.rad_per_count;
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorInstance& m = motors[i];
-    MotorConstants& c = q.motor[i];
-    c.resistance = m.resistance_ohm;
-    c.inv_resistance = 1.0 / m.resistance_ohm;
-    c.ke = m.back_emf_v_s_rad;
-    c.kt = m.torque_constant_nm_a;
-    c.inv_inertia = 1.0 / m.rotor_inertia_kg_m2;
-    c.viscous = m.viscous_nm_s_rad;
-    c.coulomb = m.coulomb_nm;
-    c.eta_mean = 0.5 * (1.0 / m.gear_efficiency + m.gear_efficiency);
-    c.eta_half_gap = 0.5 * (1.0 / m.gear_efficiency - m.gear_efficiency);
+    q.resistance[i] = m.resistance_ohm;
+    q.inv_resistance[i] = 1.0 / m.resistance_ohm;
+    q.ke[i] = m.back_emf_v_s_rad;
+    q.kt[i] = m.torque_constant_nm_a;
+    q.inv_inertia[i] = 1.0 / m.rotor_inertia_kg_m2;
+    q.viscous[i] = m.viscous_nm_s_rad;
+    q.coulomb[i] = m.coulomb_nm;
+    q.eta_mean[i] = 0.5 * (1.0 / m.gear_efficiency + m.gear_efficiency);
+    q.eta_half_gap[i] = 0.5 * (1.0 / m.gear_efficiency - m.gear_efficiency);
     electrical_tau_s[i] = m.inductance_h / m.resistance_ohm;
   }
 }
@@ -300,81 +297,99 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
   const double sd = s[kSigmaDot], yaw_rate = s[kYawRate];
   const double pitch_rate = jac.dpitch * sd;
   const Constants& q = constants;
-  // Ground speed of each wheel and the creep law's speed-dependent factors. Without yaw
-  // both wheels of a pair have the same ground speed: one sqrt per pair. Computed for all
-  // wheels first so that the two pairs' square roots and divisions overlap.
-  std::array<double, kNumWheels> v{}, inv_compliance{}, creep{}, rolling_sign{};
+  // Most of the time goes into square roots and divisions. The wheels are independent
+  // until their forces are summed, so each step below is a plain loop over the four
+  // wheels that the compiler runs two wheels at a time. Wheel order FL, FR, RR, RL: 0/1
+  // are the front pair, 2/3 the rear pair.
+  const std::array<double, kNumWheels> jac_i = {jac.ds_front, jac.ds_front, jac.ds_rear,
+                                                jac.ds_rear};
+  std::array<double, kNumWheels> v, omega;
   for (int i = 0; i < kNumWheels; ++i) {
-    v[i] = (front[i] ? jac.ds_front : jac.ds_rear) * sd + side_lateral_m[i] * yaw_rate;
+    v[i] = jac_i[i] * sd + side_lateral_m[i] * yaw_rate;
+    omega[i] = s[kOmega + i];
   }
+  // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
+  std::array<double, kNumWheels> inv_speed, creep, inv_compliance, rolling_sign;
   for (int i = 0; i < kNumWheels; ++i) {
-    if ((i == 1 || i == 3) && yaw_rate == 0.0) {  // the pair's first wheel (0 or 2) has them
-      inv_compliance[i] = inv_compliance[i - 1];
-      creep[i] = creep[i - 1];
-      rolling_sign[i] = rolling_sign[i - 1];
-      continue;
-    }
-    // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
-    const double inv_speed = 1.0 / std::sqrt(v[i] * v[i] + q.creep_speed2);
-    rolling_sign[i] =
-        q.shared_sqrt ? v[i] * inv_speed : Smooth(v[i], robot.contact.rolling_smoothing_m_s);
-    creep[i] = q.creep * inv_speed;
+    inv_speed[i] = 1.0 / std::sqrt(v[i] * v[i] + q.creep_speed2);
+    creep[i] = q.creep * inv_speed[i];
     inv_compliance[i] = 1.0 / (q.r * creep[i] + q.c_over_r);
+  }
+  if (q.shared_sqrt) {
+    for (int i = 0; i < kNumWheels; ++i) rolling_sign[i] = v[i] * inv_speed[i];
+  } else {
+    for (int i = 0; i < kNumWheels; ++i) {
+      rolling_sign[i] = Smooth(v[i], robot.contact.rolling_smoothing_m_s);
+    }
+  }
+  // The massless wheel between the damped spring and the contact, in closed form.
+  std::array<double, kNumWheels> traction, rolling, slip, spring, windup_rate, power;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double normal = normal_n[i];
+    rolling[i] = q.rolling * normal * rolling_sign[i];
+    const double a =
+        q.k * s[kDelta + i] + q.c * (omega[i] * q.inv_gear - pitch_rate - v[i] * q.inv_r);
+    slip[i] = (a - q.r * rolling[i]) * inv_compliance[i];
+    traction[i] = creep[i] * slip[i];
+    const double limit = q.mu * normal;
+    if (std::abs(traction[i]) > limit) {
+      traction[i] = std::copysign(limit, slip[i]);
+      slip[i] = (a - q.r * (traction[i] + rolling[i])) * q.r_over_c;
+    }
+    spring[i] = q.r * (traction[i] + rolling[i]);
+    const double wheel_rate = (v[i] + slip[i]) * q.inv_r + pitch_rate;
+    windup_rate[i] = omega[i] * q.inv_gear - wheel_rate;
+    power[i] = spring[i] * omega[i] * q.inv_gear;  // > 0: the motor drives the wheel
+  }
+  // Motor: current, gear efficiency in both power directions (blended smoothly around
+  // zero power), friction.
+  std::array<double, kNumWheels> current, factor, friction;
+  for (int i = 0; i < kNumWheels; ++i) {
+    current[i] = (voltage_v[i] - q.ke[i] * omega[i]) * q.inv_resistance[i] + transient_mean_a[i];
+    factor[i] = q.eta_mean[i] + q.eta_half_gap[i] * SmoothFast(power[i], q.power_smoothing);
+    friction[i] =
+        q.viscous[i] * omega[i] + q.coulomb[i] * SmoothFast(omega[i], q.coulomb_smoothing);
+  }
+  // Lateral skid friction while turning: both wheels of a pair have the same lateral speed.
+  std::array<double, kNumWheels> lateral{}, v_lateral{};
+  if (yaw_rate != 0.0) {
+    for (int i = 0; i < kNumWheels; ++i) v_lateral[i] = yaw_rate * longitudinal_m[i];
+    const double front_lat = Smooth(v_lateral[0], q.lateral_smoothing);
+    const double rear_lat = Smooth(v_lateral[2], q.lateral_smoothing);
+    for (int i = 0; i < kNumWheels; ++i) {
+      lateral[i] = -q.mu * normal_n[i] * (i < 2 ? front_lat : rear_lat);
+    }
   }
   double q_sigma = robot.mass_kg * gravity.dot(jac.dcom);
   double q_yaw = 0.0;
   double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
-  // Wheel order FL, FR, RR, RL: 0/1 are the front pair, 2/3 the rear pair.
   for (int i = 0; i < kNumWheels; ++i) {
-    const MotorConstants& m = q.motor[i];
-    const double jac_i = front[i] ? jac.ds_front : jac.ds_rear;
-    const double omega = s[kOmega + i];
-    const double normal = normal_n[i];
-    const double rolling = q.rolling * normal * rolling_sign[i];
-    const double a = q.k * s[kDelta + i] + q.c * (omega * q.inv_gear - pitch_rate - v[i] * q.inv_r);
-    double slip = (a - q.r * rolling) * inv_compliance[i];
-    double traction = creep[i] * slip;
-    const double limit = q.mu * normal;
-    if (std::abs(traction) > limit) {
-      traction = std::copysign(limit, slip);
-      slip = (a - q.r * (traction + rolling)) * q.r_over_c;
-    }
-    const double spring = q.r * (traction + rolling);
-    const double wheel_rate = (v[i] + slip) * q.inv_r + pitch_rate;
-    const double windup_rate = omega * q.inv_gear - wheel_rate;
-    const double current = (voltage_v[i] - m.ke * omega) * m.inv_resistance + transient_mean_a[i];
-    // Gear efficiency in both power directions, blended smoothly around zero power.
-    const double power = spring * omega * q.inv_gear;  // > 0: the motor drives the wheel
-    const double factor = m.eta_mean + m.eta_half_gap * SmoothFast(power, q.power_smoothing);
-    const double load = spring * q.inv_gear * factor;
-    const double friction = m.viscous * omega + m.coulomb * SmoothFast(omega, q.coulomb_smoothing);
-    (*d)[kAlpha + i] = omega;
-    (*d)[kOmega + i] = (m.kt * current - friction - load) * m.inv_inertia;
-    (*d)[kDelta + i] = windup_rate;
+    const double load = spring[i] * q.inv_gear * factor[i];
+    (*d)[kAlpha + i] = omega[i];
+    (*d)[kOmega + i] = (q.kt[i] * current[i] - friction[i] - load) * q.inv_inertia[i];
+    (*d)[kDelta + i] = windup_rate[i];
     (*d)[kPath + i] = std::abs(v[i]);
-    q_sigma += traction * jac_i + jac.dpitch * spring;
-    q_yaw += traction * side_lateral_m[i];
+    q_sigma += traction[i] * jac_i[i] + jac.dpitch * spring[i];
+    q_yaw += traction[i] * side_lateral_m[i];
     if (yaw_rate != 0.0) {
-      const double v_lateral = yaw_rate * longitudinal_m[i];
-      const double lateral = -q.mu * normal * Smooth(v_lateral, q.lateral_smoothing);
-      q_yaw += longitudinal_m[i] * lateral;
-      p_lat -= lateral * v_lateral;
+      q_yaw += longitudinal_m[i] * lateral[i];
+      p_lat -= lateral[i] * v_lateral[i];
     }
-    p_in += voltage_v[i] * current;
-    p_res += m.resistance * current * current;
-    p_fric += friction * omega;
-    p_gear += power * (factor - 1.0);
-    p_damp += q.c * windup_rate * windup_rate;
-    p_slip += traction * slip;
-    p_roll += rolling * (v[i] + slip);
-    if (out != nullptr) {
-      out->traction_n[i] = traction;
-      out->rolling_n[i] = rolling;
-      out->spring_nm[i] = spring;
-      out->slip_m_s[i] = slip;
-      out->current_a[i] = current;
-      out->ground_speed_m_s[i] = v[i];
-    }
+    p_in += voltage_v[i] * current[i];
+    p_res += q.resistance[i] * current[i] * current[i];
+    p_fric += friction[i] * omega[i];
+    p_gear += power[i] * (factor[i] - 1.0);
+    p_damp += q.c * windup_rate[i] * windup_rate[i];
+    p_slip += traction[i] * slip[i];
+    p_roll += rolling[i] * (v[i] + slip[i]);
+  }
+  if (out != nullptr) {
+    out->traction_n = traction;
+    out->rolling_n = rolling;
+    out->spring_nm = spring;
+    out->slip_m_s = slip;
+    out->current_a = current;
+    out->ground_speed_m_s = v;
   }
   const double sigma_ddot = (q_sigma - 0.5 * jac.dmass_kg_m * sd * sd) * jac.inv_mass_1_kg;
   (*d)[kSigma] = sd;
@@ -448,7 +463,7 @@ void Simulator::Impl::Substep(double h) {
     const MotorInstance& m = motors[i];
     const double tau = electrical_tau_s[i];
     const double quasi =
-        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.motor[i].inv_resistance;
+        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.inv_resistance[i];
     transient0[i] = current_a[i] - quasi;
     transient_mean_a[i] = transient0[i] * tau * (1.0 - decay[i]) * inv_h;
     // Exact integral of R * i_tr^2 minus what the held mean puts into the RK accumulator.
@@ -478,7 +493,7 @@ void Simulator::Impl::Substep(double h) {
   for (int i = 0; i < kNumWheels; ++i) {
     const MotorInstance& m = motors[i];
     const double quasi =
-        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.motor[i].inv_resistance;
+        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.inv_resistance[i];
     current_a[i] = quasi + transient0[i] * decay[i];
   }
 }
