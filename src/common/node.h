@@ -39,7 +39,13 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 // `flag` if non-empty, else $LCM_DEFAULT_URL, else kDefaultLcmUrl.
 std::string ResolveLcmUrl(const std::string& flag);
 
-// Queue capacity of control-channel subscriptions (DESIGN.md §3/§4): act on the newest.
+// Queue capacity of control-channel subscriptions (DESIGN.md §3/§4). LCM drops a message
+// that arrives while its subscription's queue is full, so with 1 a node that falls behind
+// handles the one message that waited and loses what came meanwhile: it never works
+// through a backlog of old ticks. A replay (tools/replay.py) has no back-pressure: its
+// log player sends a burst after any stall, so its nodes run with a deep queue
+// (--lcm-queue) and handle every input; the depth does not change what a node computes
+// from the messages it handles.
 inline constexpr int kControlQueue = 1;
 
 // Subscribes `handler` to `channel` with an explicit queue capacity.

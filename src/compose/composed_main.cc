@@ -28,6 +28,7 @@ struct Flags {
   std::string lcm_url;
   std::string name = "composed";
   std::vector<std::string> stages;
+  int lcm_queue = occ::kControlQueue;
   std::string robot = "config/robot.yaml";
   std::string planar_config = "config/planar_control.yaml";
   bool teleop_sync_from_start = false;
@@ -69,12 +70,13 @@ Hosted Build(lcm::LCM& lcm, const Flags& f) {
     occ::planar::PlanarConfig c = occ::planar::LoadPlanarConfig(f.planar_config, robot);
     if (f.teleop_sync_from_start) c.teleop_sync_from_start = true;
     if (f.teleop_sync_wait_s >= 0.0) c.teleop_sync_wait_s = f.teleop_sync_wait_s;
-    h.planar = std::make_unique<occ::planar::PlanarNode>(lcm, c);
+    h.planar = std::make_unique<occ::planar::PlanarNode>(lcm, c, f.lcm_queue);
   }
   if (chosen.count("feedforward")) {
     occ::ff::FeedforwardConfig c = occ::ff::LoadConfig(f.ff_config, robot);
     if (!f.ff_mode.empty()) c.mode = *occ::ff::ParseMode(f.ff_mode);
-    h.feedforward = std::make_unique<occ::ff::FeedforwardNode>(lcm, c, f.ff_input, f.ff_output);
+    h.feedforward =
+        std::make_unique<occ::ff::FeedforwardNode>(lcm, c, f.ff_input, f.ff_output, f.lcm_queue);
   }
   if (chosen.count("feedback")) {
     occ::feedback::Config c = occ::feedback::LoadConfig(f.fb_config, robot);
@@ -82,15 +84,16 @@ Hosted Build(lcm::LCM& lcm, const Flags& f) {
     if (!f.fb_mode.empty()) {
       c.mode = f.fb_mode == "thesis" ? occ::feedback::Mode::kThesis : occ::feedback::Mode::kDefault;
     }
-    h.feedback = std::make_unique<occ::feedback::FeedbackNode>(lcm, c, f.fb_input, f.fb_output);
+    h.feedback =
+        std::make_unique<occ::feedback::FeedbackNode>(lcm, c, f.fb_input, f.fb_output, f.lcm_queue);
   }
   if (chosen.count("drivetrain")) {
     const occ::drivetrain::DrivetrainConfig c = occ::drivetrain::LoadDrivetrainConfig(f.dt_config);
     occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
     if (!f.dt_calibration.empty())
       model = occ::drivetrain::LoadCalibration(f.dt_calibration, model);
-    h.drivetrain =
-        std::make_unique<occ::drivetrain::DrivetrainNode>(lcm, c, model, f.dt_setpoint_channel);
+    h.drivetrain = std::make_unique<occ::drivetrain::DrivetrainNode>(
+        lcm, c, model, f.dt_setpoint_channel, f.lcm_queue);
   }
   return h;
 }
@@ -150,6 +153,11 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"planar_control", "feedforward", "feedback", "drivetrain"}));
   app.add_option("--robot", f.robot, "robot config")->capture_default_str();
+  app.add_option("--lcm-queue", f.lcm_queue,
+                 "capacity of each hosted stage's input subscription queues (1: DESIGN.md §3; "
+                 "a replay raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   auto* planar = app.add_option_group("planar_control");
   planar->add_option("--planar-config", f.planar_config, "planar control config")
       ->capture_default_str();

@@ -7,15 +7,16 @@
 namespace occ::drivetrain {
 
 DrivetrainNode::DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config,
-                               const DrivetrainModel& model, const std::string& setpoint_channel)
+                               const DrivetrainModel& model, const std::string& setpoint_channel,
+                               int queue_capacity)
     : lcm_(lcm), manager_(config, model), setpoint_channel_(setpoint_channel) {
   // Ready once configured and subscribed (the tick source may wait for it); holding
   // until set-points arrive.
   counters_.ready = true;
   counters_.state = "hold (waiting for ticks)";
-  Subscribe<occ::motor_state_t>(lcm_, channel::kMotorState, kControlQueue,
+  Subscribe<occ::motor_state_t>(lcm_, channel::kMotorState, queue_capacity,
                                 [this](const occ::motor_state_t& m) { OnMotorState(m); });
-  Subscribe<occ::wheel_speeds_t>(lcm_, setpoint_channel_, kControlQueue,
+  Subscribe<occ::wheel_speeds_t>(lcm_, setpoint_channel_, queue_capacity,
                                  [this](const occ::wheel_speeds_t& m) { OnSetpoint(m); });
 }
 

@@ -17,8 +17,9 @@ namespace occ::drivetrain {
 class DrivetrainNode {
  public:
   // Subscribes on `lcm` (which must outlive the node); set-points on `setpoint_channel`.
+  // `queue_capacity`: of each subscription (common/node.h kControlQueue; deeper in a replay).
   DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config, const DrivetrainModel& model,
-                 const std::string& setpoint_channel);
+                 const std::string& setpoint_channel, int queue_capacity = kControlQueue);
   DrivetrainNode(const DrivetrainNode&) = delete;
   DrivetrainNode& operator=(const DrivetrainNode&) = delete;
 

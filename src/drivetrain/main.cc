@@ -20,6 +20,7 @@ struct Flags {
   std::string robot = "config/robot.yaml";
   std::string calibration;
   std::string setpoint_channel = occ::channel::kWheelFb;
+  int lcm_queue = occ::kControlQueue;
 };
 
 int Run(const Flags& flags) {
@@ -39,7 +40,7 @@ int Run(const Flags& flags) {
     spdlog::error("drivetrain: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
     return 1;
   }
-  occ::drivetrain::DrivetrainNode node(lcm, config, model, flags.setpoint_channel);
+  occ::drivetrain::DrivetrainNode node(lcm, config, model, flags.setpoint_channel, flags.lcm_queue);
   spdlog::info("drivetrain: set-points from {}, gear {}, hold after {} ms", flags.setpoint_channel,
                model.gear_ratio, 1e3 * config.setpoint_timeout_s);
   occ::RunOptions options;
@@ -59,6 +60,11 @@ int main(int argc, char** argv) {
                  "per-motor calibration YAML (sign, torque gain); see src/drivetrain/README.md");
   app.add_option("--setpoint-channel", flags.setpoint_channel,
                  "channel of the final wheel set-points (OCC_WHEEL_PLAN without ff/fb)")
+      ->capture_default_str();
+  app.add_option("--lcm-queue", flags.lcm_queue,
+                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
+                 "has no back-pressure, raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {

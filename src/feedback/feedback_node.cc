@@ -7,14 +7,14 @@
 namespace occ::feedback {
 
 FeedbackNode::FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
-                           std::string output_channel)
+                           std::string output_channel, int queue_capacity)
     : lcm_(lcm),
       mode_(config.mode),
       controller_(config),
       output_channel_(std::move(output_channel)) {
-  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
+  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
                                 [this](const occ::wheel_state_t& m) { OnWheelState(m); });
-  Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, kControlQueue,
+  Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, queue_capacity,
                                  [this](const occ::wheel_speeds_t& m) { OnSetpoint(m); });
   counters_.ready = true;
   counters_.state = "running";

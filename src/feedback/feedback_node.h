@@ -20,9 +20,10 @@ namespace occ::feedback {
 
 class FeedbackNode {
  public:
-  // Subscribes on `lcm`; `lcm` must outlive the node.
+  // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
+  // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
-               std::string output_channel);
+               std::string output_channel, int queue_capacity = kControlQueue);
   FeedbackNode(const FeedbackNode&) = delete;
   FeedbackNode& operator=(const FeedbackNode&) = delete;
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::string url, config_file = "config/feedback.yaml", robot_file = "config/robot.yaml";
   std::string calibration, input = occ::channel::kWheelFf, output = occ::channel::kWheelFb;
   std::string mode_override;
+  int lcm_queue = occ::kControlQueue;
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or loopback udpm)");
   app.add_option("--config", config_file, "feedback config")->check(CLI::ExistingFile);
   app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
@@ -27,6 +28,11 @@ int main(int argc, char** argv) {
   app.add_option("--output", output, "set-point output channel");
   app.add_option("--mode", mode_override, "override the config's mode")
       ->check(CLI::IsMember({"default", "thesis"}));
+  app.add_option("--lcm-queue", lcm_queue,
+                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
+                 "has no back-pressure, raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   occ::feedback::Config config;
@@ -46,7 +52,7 @@ int main(int argc, char** argv) {
     spdlog::error("cannot open LCM at {}", occ::ResolveLcmUrl(url));
     return 1;
   }
-  const occ::feedback::FeedbackNode node(lcm, config, input, output);
+  const occ::feedback::FeedbackNode node(lcm, config, input, output, lcm_queue);
   occ::RunOptions options;
   options.node_name = "feedback";
   return occ::RunNode(lcm, node.counters(), options);

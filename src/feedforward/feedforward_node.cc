@@ -2,19 +2,22 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "feedforward/feedforward_lcm.h"
 
 namespace occ::ff {
 
 FeedforwardNode::FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config,
-                                 std::string input_channel, std::string output_channel)
+                                 std::string input_channel, std::string output_channel,
+                                 int queue_capacity)
     : lcm_(lcm), controller_(config), output_channel_(std::move(output_channel)) {
-  Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, kControlQueue,
+  Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, queue_capacity,
                                  [this](const occ::wheel_speeds_t& m) { OnPlan(m); });
-  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
+  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
                                 [this](const occ::wheel_state_t& m) { OnWheelState(m); });
   // Announcements are rare and must not be lost behind one another: a longer queue.
-  Subscribe<occ::obstacle_t>(lcm_, channel::kObstacle, 8,
+  Subscribe<occ::obstacle_t>(lcm_, channel::kObstacle, std::max(8, queue_capacity),
                              [this](const occ::obstacle_t& m) { OnObstacle(m); });
   counters_.ready = true;
   counters_.state = "idle";

@@ -22,9 +22,10 @@ namespace occ::ff {
 
 class FeedforwardNode {
  public:
-  // Subscribes on `lcm`; `lcm` must outlive the node.
+  // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
+  // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config, std::string input_channel,
-                  std::string output_channel);
+                  std::string output_channel, int queue_capacity = kControlQueue);
   FeedforwardNode(const FeedforwardNode&) = delete;
   FeedforwardNode& operator=(const FeedforwardNode&) = delete;
 

@@ -23,6 +23,7 @@ struct Flags {
   std::string mode;
   std::string input = occ::channel::kWheelPlan;
   std::string output = occ::channel::kWheelFf;
+  int lcm_queue = occ::kControlQueue;
 };
 
 int Run(const Flags& flags) {
@@ -34,7 +35,7 @@ int Run(const Flags& flags) {
     spdlog::error("feedforward: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
     return 1;
   }
-  occ::ff::FeedforwardNode node(lcm, config, flags.input, flags.output);
+  occ::ff::FeedforwardNode node(lcm, config, flags.input, flags.output, flags.lcm_queue);
   spdlog::info("feedforward: mode {}, {} -> {}, cam gain {} 1/s, smoothing {} ms",
                occ::ff::ToString(config.mode), flags.input, flags.output, config.cam_gain_per_s,
                config.smoothing_s * 1e3);
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"exact", "thesis-time", "thesis-travel"}));
   app.add_option("--input", flags.input, "plan channel")->capture_default_str();
   app.add_option("--output", flags.output, "set-point channel")->capture_default_str();
+  app.add_option("--lcm-queue", flags.lcm_queue,
+                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
+                 "has no back-pressure, raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

@@ -20,6 +20,7 @@ struct Flags {
   std::string robot = "config/robot.yaml";
   bool teleop_sync_from_start = false;
   double teleop_sync_wait_s = -1.0;  // < 0: the config's
+  int lcm_queue = occ::kControlQueue;
 };
 
 int Run(const Flags& flags) {
@@ -32,7 +33,7 @@ int Run(const Flags& flags) {
     spdlog::error("planar_control: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
     return 1;
   }
-  occ::planar::PlanarNode node(lcm, config);
+  occ::planar::PlanarNode node(lcm, config, flags.lcm_queue);
   spdlog::info("planar_control: running (w_front {} m, w_rear {} m, teleop timeout {} s)",
                config.w_front_m, config.w_rear_m, config.teleop_timeout_s);
   return occ::planar::RunPlanarNode(lcm, node);
@@ -52,6 +53,11 @@ int main(int argc, char** argv) {
                  "override the config's teleop_sync_wait_s (lockstep graphs: the simulator's "
                  "lockstep timeout)")
       ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--lcm-queue", flags.lcm_queue,
+                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
+                 "has no back-pressure, raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

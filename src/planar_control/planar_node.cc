@@ -9,15 +9,16 @@
 
 namespace occ::planar {
 
-PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config) : lcm_(lcm), controller_(config) {
+PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config, int queue_capacity)
+    : lcm_(lcm), controller_(config) {
   // Ready once configured and subscribed: the tick source (simulator, bridge) may wait
   // for every node's readiness before it starts ticking.
   counters_.ready = true;
   counters_.state = "waiting for ticks";
   teleop_tick_locked_ = config.teleop_sync_from_start;
-  Subscribe<occ::teleop_t>(lcm_, channel::kTeleop, kControlQueue,
+  Subscribe<occ::teleop_t>(lcm_, channel::kTeleop, queue_capacity,
                            [this](const occ::teleop_t& m) { OnTeleop(m); });
-  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
+  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
                                 [this](const occ::wheel_state_t& m) { OnWheelState(m); });
 }
 

@@ -30,8 +30,9 @@ namespace occ::planar {
 
 class PlanarNode {
  public:
-  // Subscribes on `lcm`; `lcm` must outlive the node.
-  PlanarNode(lcm::LCM& lcm, const PlanarConfig& config);
+  // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
+  // subscription (common/node.h kControlQueue; deeper in a replay).
+  PlanarNode(lcm::LCM& lcm, const PlanarConfig& config, int queue_capacity = kControlQueue);
   PlanarNode(const PlanarNode&) = delete;
   PlanarNode& operator=(const PlanarNode&) = delete;
 
