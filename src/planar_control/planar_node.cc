@@ -24,6 +24,20 @@ PlanarNode::PlanarNode(lcm::LCM& lcm, const PlanarConfig& config, int queue_capa
 
 void PlanarNode::OnTeleop(const occ::teleop_t& msg) {
   ++counters_.received;
+  // Held for its tick unless a tick waits: then the teleop has answered a later tick than
+  // the waiting one, whose command is not coming, and this one releases it.
+  const bool before_its_tick = teleop_tick_locked_ && !pending_ && msg.utime > last_tick_utime_ &&
+                               msg.utime - last_tick_utime_ <= kMaxCommandLeadUs;
+  if (before_its_tick && early_commands_.Push(msg.utime, msg)) return;
+  TakeEarlyCommands(INT64_MAX);  // taken on arrival: any held ones first, in order
+  TakeCommand(msg);
+}
+
+void PlanarNode::TakeEarlyCommands(int64_t up_to_utime) {
+  early_commands_.TakeUpTo(up_to_utime, [this](const occ::teleop_t& m) { TakeCommand(m); });
+}
+
+void PlanarNode::TakeCommand(const occ::teleop_t& msg) {
   const bool accepted = controller_.SetCommand(FromLcm(msg), last_tick_utime_);
   teleop_stamp_ = msg.utime;
   teleop_tick_locked_ = IsRecentTick(msg.utime);
@@ -61,6 +75,7 @@ void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
     ++counters_.dropped;
     Process(tick);
   }
+  TakeEarlyCommands(msg.utime);  // commands that came before this tick, as if after it
   const bool wait = teleop_tick_locked_ && controller_.config().teleop_sync_wait_s > 0.0 &&
                     teleop_stamp_ < msg.utime;
   if (!wait) {
@@ -91,6 +106,7 @@ void PlanarNode::OnWall(int64_t now_us) {
   const occ::wheel_state_t tick = *pending_;
   pending_.reset();
   Process(tick);
+  TakeEarlyCommands(INT64_MAX);  // no longer tick-locked: nothing is held for its tick
 }
 
 void PlanarNode::Process(const occ::wheel_state_t& msg) {

@@ -14,6 +14,12 @@
 // dropped, and the node stops waiting until the teleop is tick-locked again (a dead
 // teleop then goes stale in tick time as usual). Wall-clock sources (gamepad, keyboard)
 // never match a tick utime, so they are never waited for.
+//
+// A tick-locked command can also come before its tick: in a replay the log player sends it
+// while the tick still passes through the drivetrain. Such a command (stamped with a tick
+// not seen yet, at most kMaxCommandLeadUs ahead) is held until its tick arrives and then
+// taken as if it had arrived right after it, so the command a tick uses and its arrival
+// stamp do not depend on which of the two came first.
 #pragma once
 
 #include <array>
@@ -22,11 +28,19 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/tick_buffer.h"
 #include "occ/teleop_t.hpp"
 #include "occ/wheel_state_t.hpp"
 #include "planar_control/planar_controller.h"
 
 namespace occ::planar {
+
+// How far (tick time) a tick-locked command may lead the newest tick and still be held for
+// its tick. A tick-clock teleop leads by the ticks on their way here: milliseconds, or
+// seconds when a replay's player runs ahead of a loaded machine's cascade. The simulator's
+// and the motor bridge's tick clocks and the wall clock of gamepads and keyboards differ
+// by decades, so a stamp further ahead is from another clock and taken on arrival.
+inline constexpr int64_t kMaxCommandLeadUs = 10000000;
 
 class PlanarNode {
  public:
@@ -46,6 +60,8 @@ class PlanarNode {
 
  private:
   void OnTeleop(const occ::teleop_t& msg);
+  void TakeCommand(const occ::teleop_t& msg);
+  void TakeEarlyCommands(int64_t up_to_utime);
   void OnWheelState(const occ::wheel_state_t& msg);
   void Process(const occ::wheel_state_t& tick);
   void LogState(const PlanarOutput& out);
@@ -62,6 +78,9 @@ class PlanarNode {
   size_t recent_next_ = 0;
   bool teleop_tick_locked_ = false;
   int64_t teleop_stamp_ = -1;  // utime of the newest teleop command
+  // Tick-locked commands that came before their tick, by utime: room for kMaxCommandLeadUs
+  // at 500 Hz.
+  TickBuffer<occ::teleop_t> early_commands_{8192};
   std::optional<occ::wheel_state_t> pending_;
   int64_t pending_deadline_us_ = 0;
   CommandState last_state_ = CommandState::kNone;

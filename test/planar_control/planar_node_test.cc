@@ -1,5 +1,6 @@
 // Planar control wiring on memq://: a plan per wheel-state tick with the tick's seq/utime,
-// the latest teleop command, staleness measured in tick time, rejected commands counted.
+// the latest teleop command, staleness measured in tick time, rejected commands counted,
+// tick-locked commands used on their own tick whichever of the two arrives first.
 #include "planar_control/planar_node.h"
 
 #include <gtest/gtest.h>
@@ -150,6 +151,93 @@ TEST_F(PlanarNodeTest, WallClockStampedTeleopIsNeverWaitedFor) {
   Tick(2, 4000);
   EXPECT_FALSE(node_.waiting());
   EXPECT_EQ(plans_.size(), 2u);
+}
+
+// A lockstep graph's planar control (teleop_sync_from_start) on memq://, fed a tick-clock
+// mission: the plans it publishes.
+struct LockstepRig {
+  LockstepRig() : lcm("memq://"), node(lcm, Config()) {
+    Subscribe<wheel_speeds_t>(lcm, channel::kWheelPlan, 1000,
+                              [this](const wheel_speeds_t& m) { plans.push_back(m); });
+  }
+  static PlanarConfig Config() {
+    PlanarConfig c;
+    c.teleop_sync_from_start = true;
+    c.teleop_sync_wait_s = 1.0;
+    c.linear_accel_m_s2 = 10.0;  // at the commanded speed after one tick
+    return c;
+  }
+  void Pump() {
+    while (lcm.handleTimeout(0) > 0) {
+    }
+  }
+  static int64_t Utime(int64_t seq) { return seq * 2000; }
+  void Tick(int64_t seq) {
+    wheel_state_t w{};
+    w.seq = seq;
+    w.utime = Utime(seq);
+    lcm.publish(channel::kWheelState, &w);
+    Pump();
+  }
+  // The mission: 0.1 m/s, whose stop ramp takes the whole 0.5 s stale timeout (a command
+  // 2 ms old would start it), turning from tick 50, deadman released after tick 100.
+  void Command(int64_t seq) {
+    teleop_t t{};
+    t.utime = Utime(seq);
+    t.source = "mission";
+    t.linear_speed_m_s = 0.1;
+    t.angular_speed_rad_s = seq >= 50 ? 0.2 : 0.0;
+    t.deadman = seq <= 100;
+    lcm.publish(channel::kTeleop, &t);
+    Pump();
+  }
+
+  lcm::LCM lcm;
+  PlanarNode node;
+  std::vector<wheel_speeds_t> plans;
+};
+
+TEST(LockstepPlanarNode, CommandsBeforeTheirTicksGiveThePlansOfCommandsAfterThem) {
+  // The teleop's command after its tick (lockstep), and three ticks ahead of it (a replay:
+  // the player's commands overtake the ticks that pass through the drivetrain).
+  LockstepRig after, before;
+  for (int64_t seq = 0; seq < 3; ++seq) before.Command(seq);
+  for (int64_t seq = 0; seq <= 500; ++seq) {
+    after.Tick(seq);
+    after.Command(seq);
+    before.Command(seq + 3);
+    before.Tick(seq);
+  }
+  ASSERT_EQ(after.plans.size(), 501u);
+  ASSERT_EQ(before.plans.size(), after.plans.size());
+  for (size_t i = 0; i < after.plans.size(); ++i) {
+    EXPECT_EQ(before.plans[i].seq, after.plans[i].seq);
+    EXPECT_EQ(before.plans[i].enable, after.plans[i].enable) << "tick " << i;
+    for (int w = 0; w < kNumWheels; ++w) {
+      EXPECT_EQ(before.plans[i].speed_m_s[w], after.plans[i].speed_m_s[w]) << "tick " << i;
+    }
+  }
+  EXPECT_GT(after.plans[100].speed_m_s[kFrontLeft], 0.0);
+  EXPECT_EQ(after.plans[400].speed_m_s[kFrontLeft], 0.0);
+  EXPECT_EQ(before.node.counters().dropped, 0);
+  EXPECT_FALSE(before.node.waiting());
+}
+
+TEST(LockstepPlanarNode, CommandFarAheadOfTheTicksIsFromAnotherClockAndTakenOnArrival) {
+  LockstepRig rig;
+  rig.Tick(0);
+  rig.Command(0);
+  teleop_t t{};
+  t.utime = 1765500000000000;  // a gamepad's wall clock
+  t.source = "gamepad";
+  t.linear_speed_m_s = -0.02;
+  t.deadman = true;
+  rig.lcm.publish(channel::kTeleop, &t);
+  rig.Pump();
+  rig.Tick(1);  // no longer tick-locked: planned at once, with the gamepad's command
+  EXPECT_FALSE(rig.node.waiting());
+  ASSERT_EQ(rig.plans.size(), 2u);
+  EXPECT_LT(rig.plans[1].speed_m_s[kFrontLeft], 0.0);
 }
 
 }  // namespace
