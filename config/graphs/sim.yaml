@@ -1,8 +1,10 @@
 # The full stack on the physics simulator, lockstep, one host. The simulator starts
 # last, once every control node reports ready, and ends the graph when its run is over.
 # Runs in a private network namespace (occ_launch does that for graphs with a simulator).
-# Planar control waits for each tick's teleop command as long as the simulator waits for a
-# command (1 s, occ_sim --lockstep-timeout-ms): a scheduling stall must not change the run.
+# Planar control waits for each tick's teleop command, and the drivetrain each motor tick for
+# the set-point of the tick before, as long as the simulator waits for a command (1 s,
+# occ_sim --lockstep-timeout-ms): a scheduling stall must not change the run, nor its replay
+# (./occ replay), whose log player runs ahead of the nodes after a stall.
 # Variables select the control mode (see tools/demo.sh), e.g.
 #   ./occ launch config/graphs/sim.yaml --set FF_ENABLED=false --set DT_INPUT=OCC_WHEEL_PLAN
 name: sim
@@ -23,7 +25,7 @@ vars:
   DT_INPUT: OCC_WHEEL_FB
 nodes:
   - name: drivetrain
-    command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel ${DT_INPUT}
+    command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel ${DT_INPUT} --setpoint-sync-wait-s 1.0
     host: robot
   - name: planar_control
     command: occ_planar_control --robot ${REPO}/config/robot.yaml --config ${REPO}/config/planar_control.yaml --teleop-sync-from-start --teleop-sync-wait-s 1.0

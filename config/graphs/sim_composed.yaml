@@ -2,7 +2,8 @@
 # planar control, feedforward, feedback and the drivetrain manager on one LCM instance).
 # Same channels, same messages, same motor commands tick by tick as the separate nodes
 # (test/compose/composed_equals_separate_test.sh); teleop and the simulator stay apart.
-# Lockstep, one host, in a private network namespace (occ_launch does that). E.g.
+# Lockstep, one host, in a private network namespace (occ_launch does that); the stages
+# wait for their tick's teleop and set-point as in sim.yaml. E.g.
 #   ./occ launch config/graphs/sim_composed.yaml --set DURATION_S=5
 # Without feedforward: --set STAGES=planar_control,feedback,drivetrain --set FB_INPUT=OCC_WHEEL_PLAN
 name: sim_composed
@@ -21,7 +22,7 @@ vars:
   DT_INPUT: OCC_WHEEL_FB
 nodes:
   - name: composed
-    command: occ_composed --stages ${STAGES} --robot ${REPO}/config/robot.yaml --planar-config ${REPO}/config/planar_control.yaml --teleop-sync-from-start --teleop-sync-wait-s 1.0 --ff-config ${REPO}/config/feedforward.yaml --ff-mode ${FF_MODE} --ff-input OCC_WHEEL_PLAN --ff-output OCC_WHEEL_FF --fb-config ${REPO}/config/feedback.yaml --fb-mode ${FB_MODE} --fb-input ${FB_INPUT} --fb-output OCC_WHEEL_FB --dt-config ${REPO}/config/drivetrain.yaml --dt-setpoint-channel ${DT_INPUT}
+    command: occ_composed --stages ${STAGES} --robot ${REPO}/config/robot.yaml --planar-config ${REPO}/config/planar_control.yaml --teleop-sync-from-start --teleop-sync-wait-s 1.0 --ff-config ${REPO}/config/feedforward.yaml --ff-mode ${FF_MODE} --ff-input OCC_WHEEL_PLAN --ff-output OCC_WHEEL_FF --fb-config ${REPO}/config/feedback.yaml --fb-mode ${FB_MODE} --fb-input ${FB_INPUT} --fb-output OCC_WHEEL_FB --dt-config ${REPO}/config/drivetrain.yaml --dt-setpoint-channel ${DT_INPUT} --dt-setpoint-sync-wait-s 1.0
     host: robot
   - name: teleop
     command: occ_teleop --source mission --mission ${REPO}/${MISSION}

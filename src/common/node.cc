@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <ctime>
 
@@ -67,13 +68,20 @@ int RunNode(lcm::LCM& lcm, const HealthCounters& counters, const RunOptions& opt
   while (!stop.load()) {
     if (options.keep_going && !options.keep_going()) break;
     const int64_t now = MonotonicUs();
+    if (options.on_wall) options.on_wall(now);
     if (now >= next_health_us) {
       const occ::health_t h = ToLcm(options.node_name, counters, WallUs());
       lcm.publish(channel::kHealth, &h);
       next_health_us = now + period_us;
       if (options.on_idle) options.on_idle();
     }
-    const int wait_ms = static_cast<int>(std::max<int64_t>(0, (next_health_us - now) / 1000));
+    int wait_ms = static_cast<int>(std::max<int64_t>(0, (next_health_us - now) / 1000));
+    const int64_t deadline = options.deadline_us ? options.deadline_us() : -1;
+    if (deadline >= 0) {
+      // Rounded up, so that a deadline is not polled for in a busy loop.
+      wait_ms =
+          std::min(wait_ms, static_cast<int>(std::max<int64_t>(0, (deadline - now + 999) / 1000)));
+    }
     pollfd pfd{fd, POLLIN, 0};
     const int ready = poll(&pfd, 1, wait_ms);
     if (ready > 0) {

@@ -42,6 +42,7 @@ struct Flags {
   std::string dt_config = "config/drivetrain.yaml";
   std::string dt_calibration;
   std::string dt_setpoint_channel = occ::channel::kWheelFb;
+  double dt_setpoint_sync_wait_s = -1.0;  // < 0: the config's
 };
 
 struct Hosted {
@@ -88,7 +89,8 @@ Hosted Build(lcm::LCM& lcm, const Flags& f) {
         std::make_unique<occ::feedback::FeedbackNode>(lcm, c, f.fb_input, f.fb_output, f.lcm_queue);
   }
   if (chosen.count("drivetrain")) {
-    const occ::drivetrain::DrivetrainConfig c = occ::drivetrain::LoadDrivetrainConfig(f.dt_config);
+    occ::drivetrain::DrivetrainConfig c = occ::drivetrain::LoadDrivetrainConfig(f.dt_config);
+    if (f.dt_setpoint_sync_wait_s >= 0.0) c.setpoint_sync_wait_s = f.dt_setpoint_sync_wait_s;
     occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
     if (!f.dt_calibration.empty())
       model = occ::drivetrain::LoadCalibration(f.dt_calibration, model);
@@ -116,7 +118,8 @@ void PublishHealth(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
   lcm.publish(occ::channel::kHealth, &m);
 }
 
-// As RunPlanarNode: one message per turn, planar control's wall-clock deadline between.
+// As RunPlanarNode: one message per turn, the wall-clock deadlines of planar control and
+// the drivetrain between.
 int Loop(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
   std::atomic<bool>& stop = occ::InstallStopSignals();
   constexpr int64_t kHealthPeriodUs = 100000;
@@ -124,12 +127,16 @@ int Loop(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
   while (!stop.load()) {
     const int64_t now = occ::MonotonicUs();
     if (h.planar) h.planar->OnWall(now);
+    if (h.drivetrain) h.drivetrain->OnWall(now);
     if (now >= next_health_us) {
       PublishHealth(lcm, f, h);
       next_health_us = now + kHealthPeriodUs;
     }
     int64_t until = next_health_us;
     if (h.planar && h.planar->deadline_us() >= 0) until = std::min(until, h.planar->deadline_us());
+    if (h.drivetrain && h.drivetrain->deadline_us() >= 0) {
+      until = std::min(until, h.drivetrain->deadline_us());
+    }
     const int wait_ms = static_cast<int>(std::max<int64_t>(0, (until - now + 999) / 1000));
     pollfd pfd{lcm.getFileno(), POLLIN, 0};
     if (poll(&pfd, 1, wait_ms) > 0) {
@@ -186,6 +193,9 @@ int main(int argc, char** argv) {
   dt->add_option("--dt-setpoint-channel", f.dt_setpoint_channel,
                  "channel of the final wheel set-points")
       ->capture_default_str();
+  dt->add_option("--dt-setpoint-sync-wait-s", f.dt_setpoint_sync_wait_s,
+                 "override the config's setpoint_sync_wait_s (lockstep)")
+      ->check(CLI::Range(0.0, 10.0));
   CLI11_PARSE(app, argc, argv);
 
   lcm::LCM lcm(occ::ResolveLcmUrl(f.lcm_url));

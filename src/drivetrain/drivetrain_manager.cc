@@ -19,6 +19,8 @@ DrivetrainConfig ReadConfig(const ConfigReader& c) {
   d.status.fault =
       static_cast<uint32_t>(c.GetInt("status_fault_bits", d.status.fault, 0, 0xFFFFFFFFLL));
   d.max_step_s = c.GetDouble("max_step_s", d.max_step_s, Range::Closed(1e-4, 1.0));
+  d.setpoint_sync_wait_s =
+      c.GetDouble("setpoint_sync_wait_s", d.setpoint_sync_wait_s, Range::Closed(0.0, 10.0));
   c.Finish();
   return d;
 }

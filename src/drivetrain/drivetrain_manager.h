@@ -22,6 +22,9 @@ struct DrivetrainConfig {
   StatusMasks status;
   // Upper bound on the dt between set-points used by the limits.
   double max_step_s = 0.05;
+  // Lockstep graphs (drivetrain_node.h): how long (wall clock) a motor tick may wait for
+  // the set-point of the tick before it; 0 = never wait.
+  double setpoint_sync_wait_s = 0.0;
 };
 
 // Throws ConfigError naming file, key and value.

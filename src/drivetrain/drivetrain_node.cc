@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "drivetrain/drivetrain_lcm.h"
 
 namespace occ::drivetrain {
@@ -14,6 +16,7 @@ DrivetrainNode::DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config,
   // until set-points arrive.
   counters_.ready = true;
   counters_.state = "hold (waiting for ticks)";
+  sync_ = config.setpoint_sync_wait_s > 0.0;
   Subscribe<occ::motor_state_t>(lcm_, channel::kMotorState, queue_capacity,
                                 [this](const occ::motor_state_t& m) { OnMotorState(m); });
   Subscribe<occ::wheel_speeds_t>(lcm_, setpoint_channel_, queue_capacity,
@@ -21,8 +24,45 @@ DrivetrainNode::DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config,
 }
 
 void DrivetrainNode::OnMotorState(const occ::motor_state_t& msg) {
-  const int64_t t0 = MonotonicUs();
   ++counters_.received;
+  if (waiting_.empty() && ReadyForTick()) {
+    HandleTick(msg);
+    return;
+  }
+  if (waiting_.empty()) {
+    waiting_deadline_us_ =
+        MonotonicUs() + static_cast<int64_t>(1e6 * manager_.config().setpoint_sync_wait_s);
+  }
+  waiting_.push_back(msg);
+}
+
+bool DrivetrainNode::ReadyForTick() const {
+  return !sync_ || last_tick_seq_ < 0 || last_setpoint_seq_ >= last_tick_seq_;
+}
+
+void DrivetrainNode::HandleReadyTicks() {
+  while (!waiting_.empty() && ReadyForTick()) {
+    const occ::motor_state_t tick = waiting_.front();
+    waiting_.pop_front();
+    HandleTick(tick);
+    waiting_deadline_us_ =
+        MonotonicUs() + static_cast<int64_t>(1e6 * manager_.config().setpoint_sync_wait_s);
+  }
+}
+
+void DrivetrainNode::OnWall(int64_t now_us) {
+  if (waiting_.empty() || now_us < waiting_deadline_us_) return;
+  spdlog::warn(
+      "drivetrain: no set-point for tick {} within {} ms: handling tick {} and no longer "
+      "waiting for set-points",
+      last_tick_seq_, 1e3 * manager_.config().setpoint_sync_wait_s, waiting_.front().seq);
+  sync_ = false;
+  ++counters_.dropped;
+  HandleReadyTicks();
+}
+
+void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
+  const int64_t t0 = MonotonicUs();
   if (last_tick_seq_ >= 0 && msg.seq > last_tick_seq_ + 1) {
     counters_.dropped += msg.seq - last_tick_seq_ - 1;
   }
@@ -53,6 +93,15 @@ void DrivetrainNode::OnMotorState(const occ::motor_state_t& msg) {
 
 void DrivetrainNode::OnSetpoint(const occ::wheel_speeds_t& msg) {
   ++counters_.received;
+  HandleSetpoint(msg);
+  last_setpoint_seq_ = std::max(last_setpoint_seq_, msg.seq);
+  if (!sync_ && manager_.config().setpoint_sync_wait_s > 0.0 && msg.seq >= last_tick_seq_) {
+    sync_ = true;  // the set-points have caught up with the ticks again
+  }
+  HandleReadyTicks();
+}
+
+void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {
   const SetpointResult r = manager_.OnSetpoint(FromLcm(msg));
   if (!r.command) {
     if (r.stale) {

@@ -21,12 +21,13 @@ struct Flags {
   std::string calibration;
   std::string setpoint_channel = occ::channel::kWheelFb;
   int lcm_queue = occ::kControlQueue;
+  double setpoint_sync_wait_s = -1.0;  // < 0: the config's
 };
 
 int Run(const Flags& flags) {
   const occ::RobotConfig robot = occ::LoadRobotConfig(flags.robot);
-  const occ::drivetrain::DrivetrainConfig config =
-      occ::drivetrain::LoadDrivetrainConfig(flags.config);
+  occ::drivetrain::DrivetrainConfig config = occ::drivetrain::LoadDrivetrainConfig(flags.config);
+  if (flags.setpoint_sync_wait_s >= 0.0) config.setpoint_sync_wait_s = flags.setpoint_sync_wait_s;
   occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
   if (!flags.calibration.empty()) {
     model = occ::drivetrain::LoadCalibration(flags.calibration, model);
@@ -45,6 +46,8 @@ int Run(const Flags& flags) {
                model.gear_ratio, 1e3 * config.setpoint_timeout_s);
   occ::RunOptions options;
   options.node_name = "drivetrain";
+  options.on_wall = [&node](int64_t now_us) { node.OnWall(now_us); };
+  options.deadline_us = [&node] { return node.deadline_us(); };
   return occ::RunNode(lcm, node.counters(), options);
 }
 
@@ -61,6 +64,10 @@ int main(int argc, char** argv) {
   app.add_option("--setpoint-channel", flags.setpoint_channel,
                  "channel of the final wheel set-points (OCC_WHEEL_PLAN without ff/fb)")
       ->capture_default_str();
+  app.add_option("--setpoint-sync-wait-s", flags.setpoint_sync_wait_s,
+                 "override the config's setpoint_sync_wait_s (lockstep graphs: the simulator's "
+                 "lockstep timeout)")
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--lcm-queue", flags.lcm_queue,
                  "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
                  "has no back-pressure, raises it: tools/replay.py)")

@@ -1,10 +1,12 @@
 // Drivetrain wiring on memq://: wheel state per motor tick (same seq/utime), motor
-// commands per set-point (the set-point's seq/utime), hold commands on stale ticks.
+// commands per set-point (the set-point's seq/utime), hold commands on stale ticks, and in
+// lockstep ticks that wait for the set-point of the tick before.
 #include "drivetrain/drivetrain_node.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "occ/motor_cmd_t.hpp"
@@ -114,6 +116,95 @@ TEST_F(DrivetrainNodeTest, SkippedTicksAreCountedAsDropped) {
   MotorTick(1);
   MotorTick(5);
   EXPECT_EQ(node_.counters().dropped, 3);
+}
+
+// Lockstep (setpoint_sync_wait_s > 0) on memq://: what a node publishes, in order.
+struct SyncedRig {
+  SyncedRig()
+      : lcm("memq://"), node(lcm, Config(), ModelFromRobot(RobotConfig{}), channel::kWheelPlan) {
+    Subscribe<wheel_state_t>(lcm, channel::kWheelState, 1000, [this](const wheel_state_t& m) {
+      out.push_back("state " + std::to_string(m.seq));
+    });
+    Subscribe<motor_cmd_t>(lcm, channel::kMotorCmd, 1000, [this](const motor_cmd_t& m) {
+      out.push_back("cmd " + std::to_string(m.seq) + (m.enable ? " " : " hold ") +
+                    std::to_string(m.velocity_rad_s[kFrontLeft]));
+    });
+  }
+  static DrivetrainConfig Config() {
+    DrivetrainConfig c;
+    c.setpoint_sync_wait_s = 1.0;
+    return c;
+  }
+  void Pump() {
+    while (lcm.handleTimeout(0) > 0) {
+    }
+  }
+  static int64_t Utime(int64_t seq) { return 1000000 + seq * 2000; }
+  void MotorTick(int64_t seq) {
+    motor_state_t m{};
+    m.seq = seq;
+    m.utime = Utime(seq);
+    for (int32_t& s : m.status) s = 1;
+    lcm.publish(channel::kMotorState, &m);
+    Pump();
+  }
+  void Plan(int64_t seq) {
+    wheel_speeds_t s{};
+    s.seq = seq;
+    s.utime = Utime(seq);
+    s.stage = "plan";
+    for (double& v : s.speed_m_s) v = 0.02;
+    s.enable = true;
+    lcm.publish(channel::kWheelPlan, &s);
+    Pump();
+  }
+
+  lcm::LCM lcm;
+  DrivetrainNode node;
+  std::vector<std::string> out;
+};
+
+TEST(SyncedDrivetrainNode, TicksAheadOfTheirSetpointsAreHandledInLockstepOrder) {
+  SyncedRig lockstep;
+  for (int64_t seq = 1; seq <= 30; ++seq) {
+    lockstep.MotorTick(seq);
+    lockstep.Plan(seq);
+  }
+  // A replay's player after a stall: 30 ticks (60 ms) before the set-points of any. Handled
+  // on arrival, tick 12 would find the newest set-point 22 ms old and hold.
+  SyncedRig burst;
+  for (int64_t seq = 1; seq <= 30; ++seq) burst.MotorTick(seq);
+  EXPECT_EQ(burst.node.waiting(), 29u);
+  for (int64_t seq = 1; seq <= 30; ++seq) burst.Plan(seq);
+  EXPECT_EQ(burst.node.waiting(), 0u);
+  EXPECT_EQ(burst.out, lockstep.out);
+  EXPECT_EQ(burst.node.counters().stale, 0);
+  EXPECT_EQ(burst.node.counters().state, "running");
+}
+
+TEST(SyncedDrivetrainNode, ExpiredWaitHandlesTheTicksAndStopsWaitingUntilSetpointsCatchUp) {
+  SyncedRig rig;
+  rig.MotorTick(1);
+  rig.Plan(1);
+  rig.MotorTick(2);
+  rig.MotorTick(3);  // waits for the set-point of tick 2
+  ASSERT_EQ(rig.node.waiting(), 1u);
+  rig.node.OnWall(rig.node.deadline_us() - 1);
+  EXPECT_EQ(rig.node.waiting(), 1u);
+  rig.node.OnWall(rig.node.deadline_us());
+  rig.Pump();
+  EXPECT_EQ(rig.node.waiting(), 0u);
+  EXPECT_EQ(rig.node.counters().dropped, 1);
+  EXPECT_EQ(rig.node.counters().last_seq, 3);
+  // A dead set-point source: the ticks go on at once and the hold comes in tick time.
+  for (int64_t seq = 4; seq <= 20; ++seq) rig.MotorTick(seq);
+  EXPECT_EQ(rig.node.waiting(), 0u);
+  EXPECT_EQ(rig.node.counters().state, "hold");
+  // The set-points catch up with the newest tick: ticks wait for them again.
+  rig.Plan(20);
+  rig.MotorTick(21);
+  rig.MotorTick(22);
+  EXPECT_EQ(rig.node.waiting(), 1u);
 }
 
 }  // namespace
