@@ -8,8 +8,19 @@ with the logged outputs tick by tick. The nodes are deterministic functions of t
 inputs, so set-points and commands must be identical; otherwise the first differing
 tick, channel and field are reported.
 
-Usage: ./occ replay RUN_DIR_OR_LOG [--speed S] [--out DIR]
-Exit: 0 identical, 1 different, 2 bad input.
+The player has no back-pressure: after a stall it sends a burst. Each node therefore
+runs with a deep subscription queue (--lcm-queue) so that it handles every input, and the
+lockstep graphs' nodes wait for their tick's inputs (config/graphs/sim.yaml), so that the
+order in which a burst reaches them does not change what they compute.
+
+A recording that lost inputs cannot be reproduced: it is refused before anything is
+replayed. lcm-logger drops messages on a busy machine (its one subscription's queue holds
+30 messages, three ticks of a lockstep run); a second lcm-logger that records only the
+inputs (--channel, two messages a tick) keeps up, and --inputs plays its log instead
+(tools/replay_check.sh records a run that way).
+
+Usage: ./occ replay RUN_DIR_OR_LOG [--inputs LOG] [--speed S] [--out DIR]
+Exit: 0 identical, 1 different, 2 bad input, 3 the recording lost inputs (record again).
 """
 import argparse
 import json
@@ -25,15 +36,19 @@ INPUTS = ["OCC_MOTOR_STATE", "OCC_TELEOP", "OCC_OBSTACLE"]
 OUTPUTS = ["OCC_WHEEL_STATE", "OCC_WHEEL_PLAN", "OCC_WHEEL_FF", "OCC_WHEEL_FB",
            "OCC_MOTOR_CMD", "OCC_FF_STATUS", "OCC_FB_STATUS"]
 NOT_CONTROL = ("sim", "teleop", "motor_bridge", "can_emulator")
+# Subscription queue of the replayed nodes: a burst after a stall of up to seconds.
+REPLAY_QUEUE = 1000
 
 
 def control_nodes(run_info):
     """The recorded run's control nodes, in start order, with their exact argv."""
     nodes = {}
     for name, argv in run_info["nodes"].items():
-        if name in NOT_CONTROL or Path(argv[0]).name in ("occ_sim", "occ_teleop", "occ_motor_bridge"):
+        binary = Path(argv[0]).name
+        if name in NOT_CONTROL or binary in ("occ_sim", "occ_teleop", "occ_motor_bridge",
+                                             "lcm-logger"):
             continue
-        nodes[name] = argv
+        nodes[name] = argv if "--lcm-queue" in argv else argv + ["--lcm-queue", str(REPLAY_QUEUE)]
     return nodes
 
 
@@ -51,12 +66,49 @@ def write_graph(path, nodes, log, speed, logplayer):
     path.write_text("\n".join(lines) + "\n")
 
 
+def lost_inputs(log, build):
+    """What the recording lost of the inputs a replay plays, as text lines (none: complete).
+
+    Motor-state ticks must be consecutive; a tick-clock teleop (one whose commands carry
+    tick utimes) answers every tick from its first command to its last; announcements
+    carry each sender's own consecutive counter."""
+    ticks, teleops, obstacles = [], set(), {}
+    for channel, _, msg in occlog.read_log(log, build, set(INPUTS)):
+        if channel == "OCC_MOTOR_STATE":
+            ticks.append((msg.seq, msg.utime))
+        elif channel == "OCC_TELEOP":
+            teleops.add(msg.utime)
+        else:
+            obstacles.setdefault(msg.source, []).append(msg.seq)
+    lost = []
+    seqs = [s for s, _ in ticks]
+    gaps = [(a, b) for a, b in zip(seqs, seqs[1:]) if b != a + 1]
+    if gaps:
+        lost.append(f"OCC_MOTOR_STATE: {sum(b - a - 1 for a, b in gaps)} ticks missing, the first "
+                    f"after seq {gaps[0][0]}")
+    utimes = [u for _, u in ticks]
+    if teleops and sum(u in teleops for u in utimes) > len(teleops) // 2:  # tick-clock teleop
+        answered = [u for u in utimes if min(teleops) <= u <= max(teleops)]
+        missing = [u for u in answered if u not in teleops]
+        if missing:
+            lost.append(f"OCC_TELEOP: the commands of {len(missing)} ticks missing, the first "
+                        f"for utime {missing[0]}")
+    for source, s in obstacles.items():
+        if any(b != a + 1 for a, b in zip(s, s[1:])):
+            lost.append(f"OCC_OBSTACLE: announcements of '{source}' missing (seqs {s})")
+    return lost
+
+
 def by_seq(log, build):
-    """{channel: {seq: message}} for the output channels; the first message per seq."""
-    out = {c: {} for c in OUTPUTS}
-    for channel, _, msg in occlog.read_log(log, build, set(OUTPUTS)):
-        out[channel].setdefault(msg.seq, msg)
-    return out
+    """({channel: {seq: message}} for the output channels, the first message per seq;
+    {node: its last health_t})."""
+    out, health = {c: {} for c in OUTPUTS}, {}
+    for channel, _, msg in occlog.read_log(log, build, set(OUTPUTS) | {"OCC_HEALTH"}):
+        if channel == "OCC_HEALTH":
+            health[msg.node] = msg
+        else:
+            out[channel].setdefault(msg.seq, msg)
+    return out, health
 
 
 def first_difference(a, b):
@@ -96,6 +148,8 @@ def compare(original, replayed):
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("run", help="run folder (with run.json and run.lcmlog) or its run.lcmlog")
+    p.add_argument("--inputs", help="log to play the inputs from (default: the run's log), e.g. "
+                   "one recorded apart by lcm-logger --channel")
     p.add_argument("--speed", type=float, default=1.0, help="lcm-logplayer speed multiplier")
     p.add_argument("--out", help="folder for the replay's logs (default RUN/replay)")
     p.add_argument("--build", default="build/default", help="build folder")
@@ -114,20 +168,33 @@ def main():
     if not nodes:
         print(f"occ replay: {info_file} lists no control nodes", file=sys.stderr)
         return 2
+    inputs = Path(args.inputs) if args.inputs else log
+    if not inputs.is_file():
+        print(f"occ replay: no input log {inputs}", file=sys.stderr)
+        return 2
+    lost = lost_inputs(inputs, args.build)
+    if lost:
+        print(f"occ replay: {inputs} lost inputs, so the run cannot be reproduced (lcm-logger "
+              f"drops messages on a busy machine: record again, the inputs apart):\n  "
+              + "\n  ".join(lost), file=sys.stderr)
+        return 3
     out = Path(args.out) if args.out else run_dir / "replay"
     out.mkdir(parents=True, exist_ok=True)
     graph = out / "replay_graph.yaml"
-    write_graph(graph, nodes, log.resolve(), args.speed, Path(args.lcm_bin) / "lcm-logplayer")
-    print(f"[replay] {len(nodes)} control nodes ({', '.join(nodes)}) on the inputs of {log}")
+    write_graph(graph, nodes, inputs.resolve(), args.speed, Path(args.lcm_bin) / "lcm-logplayer")
+    print(f"[replay] {len(nodes)} control nodes ({', '.join(nodes)}) on the inputs of {inputs}")
     launch = [str(Path(args.build) / "bin" / "occ_launch"), str(graph), "--run-dir", str(out),
               "--status-interval-s", "0"]
     rc = subprocess.run(launch, stdout=subprocess.DEVNULL).returncode
     if rc != 0:
         print(f"occ replay: the replay graph failed (exit {rc}); logs in {out}", file=sys.stderr)
         return 1
-    original = by_seq(log, args.build)
-    replayed = by_seq(out / "run.lcmlog", args.build)
+    original, _ = by_seq(log, args.build)
+    replayed, nodes_health = by_seq(out / "run.lcmlog", args.build)
     compared, missing, first = compare(original, replayed)
+    print("[replay] the replayed nodes: " + "; ".join(
+        f"{n} dropped {h.dropped} stale {h.stale} rejected {h.rejected}"
+        for n, h in nodes_health.items() if n in nodes))
     if first:
         seq, channel, diff = first
         print(f"[replay] DIFFERENT at tick seq {seq}, channel {channel}, {diff} "
