@@ -78,4 +78,30 @@ class BodyTable {
   double inv_step_ = 0.0;
 };
 
+// Inline: the equations of motion call it on every evaluation.
+inline BodyJacobians BodyTable::JacobiansAt(double sigma_m) const {
+  const double x = (sigma_m - rows_.front().sigma_m) * inv_step_;
+  const size_t last = rows_.size() - 1;
+  size_t j = 0;
+  double w = 0.0;
+  if (x >= double(last)) {
+    j = last - 1;
+    w = 1.0;
+  } else if (x > 0.0) {
+    j = static_cast<size_t>(x);
+    w = x - double(j);
+  }
+  const BodyPose& a = rows_[j];
+  const BodyPose& b = rows_[j + 1];
+  BodyJacobians out;
+  out.ds_front = a.ds_front + w * (b.ds_front - a.ds_front);
+  out.ds_rear = a.ds_rear + w * (b.ds_rear - a.ds_rear);
+  out.dpitch = a.dpitch + w * (b.dpitch - a.dpitch);
+  out.dcom = a.dcom + w * (b.dcom - a.dcom);
+  out.mass_kg = a.mass_kg + w * (b.mass_kg - a.mass_kg);
+  out.dmass_kg_m = a.dmass_kg_m + w * (b.dmass_kg_m - a.dmass_kg_m);
+  out.inv_mass_1_kg = a.inv_mass_1_kg + w * (b.inv_mass_1_kg - a.inv_mass_1_kg);
+  return out;
+}
+
 }  // namespace occ::sim
