@@ -86,6 +86,7 @@ struct Simulator::Impl {
   int64_t time_ns = 0;
   int64_t tick_ns = 0, control_ns = 0, substep_ns = 0;
   int64_t next_control_ns = 0;
+  double control_s = 0.0, inv_control_s = 0.0;  // drive controller period and 1 / period
   int64_t seq = 0;
 
   // Drive controllers (forward sign internally).
@@ -102,10 +103,9 @@ struct Simulator::Impl {
   // Motor currents at the current time and the transient part held over a substep.
   std::array<double, kNumWheels> current_a{};
   std::array<double, kNumWheels> transient_mean_a{};
-  std::array<double, kNumWheels> decay{};
-  std::array<double, kNumWheels>
-      electrical_tau_s{};  // L / R  // exp(-h R / L) for the substep length decay_h
-  double decay_h = -1.0;
+  std::array<double, kNumWheels> electrical_tau_s{};  // L / R
+  std::array<double, kNumWheels> decay{};    // exp(-h R / L) for the substep length decay_h
+  double decay_h = -1.0, inv_decay_h = 0.0;  // and 1 / decay_h
   double speed_filter_gain = 1.0;
 
   std::array<double, kNumWheels> normal_n{};
@@ -182,7 +182,8 @@ Simulator::Impl::Impl(const RobotConfig& r, const Track& t, const SimOptions& o)
   tick_ns = ToNs(o.tick_s);
   control_ns = ToNs(1.0 / r.controller.rate_hz);
   substep_ns = std::min(ToNs(o.max_substep_s), tick_ns);
-  const double control_s = double(control_ns) * 1e-9;
+  control_s = double(control_ns) * 1e-9;
+  inv_control_s = 1.0 / control_s;
   const double tau_f = r.controller.speed_filter_s;
   speed_filter_gain = tau_f > 0 ? 1.0 - std::exp(-control_s / tau_f) : 1.0;
   x.fill(0.0);
@@ -262,7 +263,7 @@ double Simulator::Impl::EncoderAngle(int i) const {
 // drive's fast current limiter), with conditional integration as anti-windup.
 void Simulator::Impl::ControlUpdate() {
   const DriveControllerParams& c = robot.controller;
-  const double dt = double(control_ns) * 1e-9, inv_dt = 1.0 / dt;
+  const double dt = control_s, inv_dt = inv_control_s;
   const double filter = speed_filter_gain;
   for (int i = 0; i < kNumWheels; ++i) {
     const double angle = EncoderAngle(i);
@@ -272,10 +273,10 @@ void Simulator::Impl::ControlUpdate() {
     const double target = enabled ? target_rad_s[i] : 0.0;
     const double error = target - speed_estimate_rad_s[i];
     const double unclipped = c.kp_v_s_rad * error + c.ki_v_rad * integral_rad[i];
-    const MotorInstance& m = motors[i];
-    const double emf = m.back_emf_v_s_rad * x[kOmega + i];
-    const double lo = std::max(-c.supply_voltage_v, emf - m.resistance_ohm * c.current_limit_a);
-    const double hi = std::min(c.supply_voltage_v, emf + m.resistance_ohm * c.current_limit_a);
+    const double emf = constants.ke[i] * x[kOmega + i];
+    const double drop = constants.resistance[i] * c.current_limit_a;
+    const double lo = std::max(-c.supply_voltage_v, emf - drop);
+    const double hi = std::min(c.supply_voltage_v, emf + drop);
     const double v = std::clamp(unclipped, std::min(lo, hi), std::max(lo, hi));
     const bool clipped_high = unclipped > v, clipped_low = unclipped < v;
     if (!(clipped_high && error > 0) && !(clipped_low && error < 0)) integral_rad[i] += error * dt;
@@ -451,25 +452,25 @@ void Simulator::Impl::UpdateNormalForces() {
 // transient (L/R ~ 56 us) is integrated exactly, the rest by Runge-Kutta.
 void Simulator::Impl::Substep(double h) {
   std::array<double, kNumWheels> transient0{};
-  const double inv_h = 1.0 / h;
   if (h != decay_h) {
     for (int i = 0; i < kNumWheels; ++i) {
       decay[i] = std::exp(-h * motors[i].resistance_ohm / motors[i].inductance_h);
     }
     decay_h = h;
+    inv_decay_h = 1.0 / h;
   }
+  const double inv_h = inv_decay_h;
+  const Constants& q = constants;
   double extra_resistive = 0.0;
   for (int i = 0; i < kNumWheels; ++i) {
-    const MotorInstance& m = motors[i];
     const double tau = electrical_tau_s[i];
-    const double quasi =
-        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.inv_resistance[i];
+    const double quasi = (voltage_v[i] - q.ke[i] * x[kOmega + i]) * q.inv_resistance[i];
     transient0[i] = current_a[i] - quasi;
     transient_mean_a[i] = transient0[i] * tau * (1.0 - decay[i]) * inv_h;
     // Exact integral of R * i_tr^2 minus what the held mean puts into the RK accumulator.
     const double d2 = transient0[i] * transient0[i];
-    extra_resistive += m.resistance_ohm * (d2 * 0.5 * tau * (1.0 - decay[i] * decay[i]) -
-                                           transient_mean_a[i] * transient_mean_a[i] * h);
+    extra_resistive += q.resistance[i] * (d2 * 0.5 * tau * (1.0 - decay[i] * decay[i]) -
+                                          transient_mean_a[i] * transient_mean_a[i] * h);
   }
   State k1, k2, k3, k4, tmp;
   Derivative(x, &k1, &last);
@@ -491,9 +492,7 @@ void Simulator::Impl::Substep(double h) {
   x[kEnergyResistive] += extra_resistive;
 
   for (int i = 0; i < kNumWheels; ++i) {
-    const MotorInstance& m = motors[i];
-    const double quasi =
-        (voltage_v[i] - m.back_emf_v_s_rad * x[kOmega + i]) * constants.inv_resistance[i];
+    const double quasi = (voltage_v[i] - q.ke[i] * x[kOmega + i]) * q.inv_resistance[i];
     current_a[i] = quasi + transient0[i] * decay[i];
   }
 }
