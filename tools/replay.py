@@ -168,7 +168,10 @@ def main():
     if not nodes:
         print(f"occ replay: {info_file} lists no control nodes", file=sys.stderr)
         return 2
-    inputs = Path(args.inputs) if args.inputs else log
+    # ./occ launch records the inputs apart as well (inputs.lcmlog): that log keeps up where
+    # the full one drops messages on a busy machine.
+    recorded_apart = run_dir / "inputs.lcmlog"
+    inputs = Path(args.inputs) if args.inputs else (recorded_apart if recorded_apart.is_file() else log)
     if not inputs.is_file():
         print(f"occ replay: no input log {inputs}", file=sys.stderr)
         return 2

@@ -8,27 +8,20 @@
 # output to be identical tick by tick.
 # A replay needs every input of the run, and the graph's recorder loses messages on a busy
 # machine (lcm-logger's subscription queue holds 30 messages, three ticks of a lockstep run):
-# a second lcm-logger records only the inputs, which the replay plays (--inputs). If even
-# that recording lost inputs, the run is recorded again, at most three times; when no
+# the launcher's second lcm-logger records only the inputs (inputs.lcmlog), which the replay
+# plays. If even that recording lost inputs, the run is recorded again, at most three times; when no
 # recording is complete the replay cannot be judged and the check exits 77 (skipped).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 build=$1 lcm_bin=$2 speed=${3:-0.5}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-# config/graphs/sim.yaml with the input recorder started before the simulator.
-recorder="  - name: input_recorder
-    command: $lcm_bin/lcm-logger --quiet --force --channel OCC_MOTOR_STATE|OCC_TELEOP|OCC_OBSTACLE \${RUN_DIR}/inputs.lcmlog
-    wait_ready: false
-"
-awk -v rec="$recorder" '/^  - name: sim$/ { printf "%s", rec } { print }' config/graphs/sim.yaml \
-  > "$tmp/graph.yaml"
-grep -q input_recorder "$tmp/graph.yaml" || { echo "FAIL no sim node in config/graphs/sim.yaml"; exit 1; }
 for attempt in 1 2 3; do
   rm -rf "$tmp/run"
-  "$build/bin/occ_launch" "$tmp/graph.yaml" --run-dir "$tmp/run" --status-interval-s 0 \
+  "$build/bin/occ_launch" config/graphs/sim.yaml --run-dir "$tmp/run" --status-interval-s 0 \
     --set TRACK=sim/tracks/concave_135.yaml --set MISSION=config/missions/reference_track.yaml \
     --set DURATION_S=20 > "$tmp/launch.out" 2>&1 || { cat "$tmp/launch.out"; exit 1; }
-  out=$(.venv/bin/python tools/replay.py "$tmp/run" --inputs "$tmp/run/inputs.lcmlog" \
+  [ -f "$tmp/run/inputs.lcmlog" ] || { echo "FAIL the launcher recorded no inputs.lcmlog"; exit 1; }
+  out=$(.venv/bin/python tools/replay.py "$tmp/run" \
     --speed "$speed" --build "$build" --lcm-bin "$lcm_bin" 2>&1)
   rc=$?
   echo "$out"

@@ -104,7 +104,9 @@ Supervisor::~Supervisor() {
   for (auto& n : nodes_) {
     if (n.pid > 0) kill(-n.pid, SIGKILL);
   }
-  if (recorder_pid_ > 0) kill(-recorder_pid_, SIGKILL);
+  for (pid_t pid : recorder_pids_) {
+    if (pid > 0) kill(-pid, SIGKILL);
+  }
 }
 
 void Supervisor::Event(const std::string& line) {
@@ -138,6 +140,11 @@ void Supervisor::WriteRunInfo() const {
   out << "\n  }\n}\n";
 }
 
+namespace {
+// The channels ./occ replay plays into the control nodes (tools/replay.py INPUTS).
+constexpr const char* kReplayInputs = "^(OCC_MOTOR_STATE|OCC_TELEOP|OCC_OBSTACLE)$";
+}  // namespace
+
 void Supervisor::StartRecorder() {
   if (options_.logger.empty() || !graph_.record) return;
   const std::string log = options_.run_dir + "/run.lcmlog";
@@ -147,9 +154,19 @@ void Supervisor::StartRecorder() {
   if (url.rfind("udpm://", 0) == 0 && url.find("recv_buf_size") == std::string::npos) {
     url += (url.find('?') == std::string::npos ? "?" : "&") + std::string("recv_buf_size=4194304");
   }
-  recorder_pid_ = ForkExec({options_.logger, "-q", "-f", "--lcm-url=" + url, log},
-                           options_.run_dir + "/lcm-logger.log", options_.lcm_url);
-  Event(recorder_pid_ > 0 ? "recording every channel to " + log : "cannot start lcm-logger");
+  recorder_pids_[0] = ForkExec({options_.logger, "-q", "-f", "--lcm-url=" + url, log},
+                               options_.run_dir + "/lcm-logger.log", options_.lcm_url);
+  Event(recorder_pids_[0] > 0 ? "recording every channel to " + log : "cannot start lcm-logger");
+  // lcm-logger's one subscription queues 30 messages, a few ticks of a lockstep run: on a
+  // busy machine the full recording loses messages. The inputs that ./occ replay plays
+  // (tools/replay.py) go to a log of their own as well, which keeps up.
+  const std::string inputs = options_.run_dir + "/inputs.lcmlog";
+  recorder_pids_[1] =
+      ForkExec({options_.logger, "-q", "-f", "--channel=" + std::string(kReplayInputs),
+                "--lcm-url=" + url, inputs},
+               options_.run_dir + "/lcm-logger-inputs.log", options_.lcm_url);
+  Event(recorder_pids_[1] > 0 ? "recording the replay's inputs to " + inputs
+                              : "cannot start the inputs' lcm-logger");
 }
 
 bool Supervisor::Spawn(NodeRuntime* n) {
@@ -239,12 +256,15 @@ void Supervisor::Reap() {
   int status = 0;
   pid_t pid;
   while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
-    if (pid == recorder_pid_) {
-      recorder_pid_ = -1;
+    bool recorder = false;
+    for (pid_t& r : recorder_pids_) {
+      if (pid != r) continue;
+      r = -1;
+      recorder = true;
       if (!stopping_)
         Event("lcm-logger exited with status " + std::to_string(DecodeStatus(status)));
-      continue;
     }
+    if (recorder) continue;
     for (auto& n : nodes_) {
       if (n.pid == pid) OnExit(&n, status);
     }
@@ -278,11 +298,13 @@ bool Supervisor::StopStep() {
     }
     return false;
   }
-  if (recorder_pid_ > 0) {
-    kill(-recorder_pid_, SIGINT);  // lcm-logger flushes and closes the log on SIGINT
-    return false;
+  bool recording = false;
+  for (pid_t pid : recorder_pids_) {
+    if (pid <= 0) continue;
+    kill(-pid, SIGINT);  // lcm-logger flushes and closes the log on SIGINT
+    recording = true;
   }
-  return true;
+  return !recording;
 }
 
 void Supervisor::SampleCpu() {

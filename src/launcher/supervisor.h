@@ -7,6 +7,7 @@
 
 #include <sys/types.h>
 
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <lcm/lcm-cpp.hpp>
@@ -81,7 +82,9 @@ class Supervisor {
   size_t next_to_start_ = 0;
   bool stopping_ = false;
   int exit_code_ = 0;
-  pid_t recorder_pid_ = -1;
+  // lcm-logger processes: every channel to run.lcmlog; the replay's inputs alone to
+  // inputs.lcmlog (a few messages a tick: its queue keeps up where the full one drops).
+  std::array<pid_t, 2> recorder_pids_{-1, -1};
   int64_t last_status_us_ = 0;
 };
 
