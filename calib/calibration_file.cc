@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace occ::calib {
 namespace {
@@ -10,6 +11,12 @@ namespace {
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string Num3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 
@@ -24,9 +31,12 @@ std::string Quote(const std::string& s) {
 
 void FeedbackYaml(const FeedbackFit& f, std::ostringstream& y) {
   y << "feedback:  # occ_feedback --calibration (src/feedback/README.md); calib/README.md\n";
-  y << "  kp_m_s_per_nm: " << Num(f.kp_m_s_per_nm) << "\n";
-  y << "  ki_m_s_per_nm_s: " << Num(f.ki_m_s_per_nm_s) << "\n";
-  y << "  margin_nm: " << Num(f.margin_nm) << "\n";
+  // Three significant digits: G is known to ~1 % (fit.sigma), and more digits would only carry
+  // the recording's accidents (a few ticks the recorder lost) into the controller.
+  const double kp = std::stod(Num3(f.kp_m_s_per_nm));  // ki = z kp of the kp written
+  y << "  kp_m_s_per_nm: " << Num3(kp) << "\n";
+  y << "  ki_m_s_per_nm_s: " << Num3(f.zero_rad_s * kp) << "\n";
+  y << "  margin_nm: " << Num3(f.margin_nm) << "\n";
   y << "  model: {law: \"fight = G * mismatched travel + c\", crossover_rad_s: "
     << Num(f.crossover_rad_s) << ", crossover_rule: " << Quote(f.crossover_rule)
     << ", lag_sum_s: " << Num(f.lag_sum_s) << ", mode_rad_s: " << Num(f.mode_rad_s)
