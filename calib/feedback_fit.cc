@@ -18,9 +18,8 @@ namespace {
 constexpr int kSideFront[2] = {kFrontLeft, kFrontRight};
 constexpr int kSideRear[2] = {kRearLeft, kRearRight};
 constexpr size_t kMaxRows = 20000;
-constexpr double kArmingAverageS = 0.05;
-constexpr double kLimitFraction = 0.9;  // ticks with a wheel above 90 % of the rating are out  //
-                                        // torques at an announcement: mean over ~50 ms
+constexpr double kArmingAverageS = 0.05;  // torques at an announcement: mean over ~50 ms
+constexpr double kLimitFraction = 0.9;    // ticks with a wheel above 90 % of the rating are out
 
 struct Sample {
   double t_s, travel_m, torque_nm;
@@ -36,10 +35,10 @@ ff::FeedforwardConfig TableConfig(const RobotConfig& robot) {
   return c;
 }
 
-// One run: per side, the commanded wheel angles (the motor commands integrated, from the
-// encoders' angles at the first tick) go through that side's own feedforward table, as if
-// both wheels of a pair were the side's; its status gives the leader, the profile's ratio
-// and the follower's travel beyond the geometry's (cam error).
+// One run: per side, the encoders' wheel angles go through that side's own feedforward
+// table, as if both wheels of a pair were the side's (the motor commands give the plan's
+// direction); its status gives the leader, the profile's ratio and the follower's travel
+// beyond the geometry's (cam error).
 void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::vector<Sample>* out,
              size_t* crossings) {
   if (run.obstacles.empty() || run.wheel.size() < 2 || run.cmd.empty()) return;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <utility>
 
 #include "calib/calibration_file.h"
 #include "calib/feedback_fit.h"
@@ -127,7 +128,9 @@ int main(int argc, char** argv) {
     // Runs over obstacles load the motors through the springs at the edges: the motor
     // models hold on flat ground, so those runs feed the feedback fit only.
     std::vector<occ::calib::RunData> flat, obstacle;
-    for (occ::calib::RunData& r : runs) (r.obstacles.empty() ? flat : obstacle).push_back(r);
+    for (occ::calib::RunData& r : runs) {
+      (r.obstacles.empty() ? flat : obstacle).push_back(std::move(r));
+    }
     std::optional<occ::calib::MotorFitResult> fit;
     if (!flat.empty()) fit = occ::calib::FitMotors(flat, robot, options);
     std::optional<occ::calib::FeedbackFit> fb;
