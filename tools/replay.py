@@ -15,9 +15,9 @@ order in which a burst reaches them does not change what they compute.
 
 A recording that lost inputs cannot be reproduced: it is refused before anything is
 replayed. lcm-logger drops messages on a busy machine (its one subscription's queue holds
-30 messages, three ticks of a lockstep run); a second lcm-logger that records only the
-inputs (--channel, two messages a tick) keeps up, and --inputs plays its log instead
-(tools/replay_check.sh records a run that way).
+30 messages, three ticks of a lockstep run); ./occ launch therefore runs a second
+lcm-logger that records only the inputs (inputs.lcmlog beside run.lcmlog), which keeps up
+and is played when present; --inputs names another log.
 
 Usage: ./occ replay RUN_DIR_OR_LOG [--inputs LOG] [--speed S] [--out DIR]
 Exit: 0 identical, 1 different, 2 bad input, 3 the recording lost inputs (record again).
