@@ -4,6 +4,8 @@
 // the emulator's control FIFO, reads the emulator's EVENT lines for what the drives
 // did, and prints one "ASSERT <name> PASS|FAIL: ..." line per check. Exit code: the
 // number of failed checks.
+// With --cascade-mission it only observes while the real teleop, planar control and
+// drivetrain drive the bridge (vm_cascade.h).
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -21,11 +23,13 @@
 #include <string>
 #include <vector>
 
+#include "common/config.h"
 #include "common/motor_status.h"
 #include "common/node.h"
 #include "occ/can_status_t.hpp"
 #include "occ/motor_cmd_t.hpp"
 #include "occ/motor_state_t.hpp"
+#include "vm_cascade.h"
 
 namespace {
 
@@ -192,20 +196,52 @@ int main(int argc, char** argv) {
   std::string fifo, events_file, bridge_log, plant = "first-order", lcm_url;
   int bridge_pid = 0;
   double rate_hz = 500.0, watchdog_ms = 20.0, hb_timeout_ms = 60.0, hb_period_ms = 20.0;
+  occ::vm_probe::CascadeOptions cascade;
+  cascade.robot = "config/robot.yaml";
   CLI::App app{"occ_can_vm_probe: bridge + emulator scenario on vcan"};
-  app.add_option("--fifo", fifo, "emulator control FIFO")->required();
-  app.add_option("--events", events_file, "emulator stdout (EVENT lines)")->required();
-  app.add_option("--bridge-pid", bridge_pid, "pid of occ_motor_bridge")->required();
-  app.add_option("--bridge-log", bridge_log, "occ_motor_bridge's log (watchdog line)")->required();
+  app.add_option("--fifo", fifo, "emulator control FIFO (scenario)");
+  app.add_option("--events", events_file, "emulator stdout (EVENT lines) (scenario)");
+  app.add_option("--bridge-pid", bridge_pid, "pid of occ_motor_bridge (scenario)");
+  app.add_option("--bridge-log", bridge_log, "occ_motor_bridge's log (watchdog line) (scenario)");
   app.add_option("--plant", plant, "first-order | physics");
   app.add_option("--lcm-url", lcm_url, "LCM URL");
   app.add_option("--rate-hz", rate_hz, "the bridge's CAN cycle rate");
+  app.add_option("--cascade-mission", cascade.mission,
+                 "observe the real cascade playing this mission instead of the scenario");
+  app.add_option("--robot", cascade.robot, "robot config (cascade)")->capture_default_str();
+  app.add_option("--ready-file", cascade.ready_file,
+                 "\"ready\" written to it when the drives are up (cascade)");
+  app.add_option("--done-file", cascade.done_file, "occ_teleop's exit code, after it (cascade)");
+  app.add_option("--drivetrain-log", cascade.drivetrain_log, "occ_drivetrain's log (cascade)");
+  app.add_option("--time-limit-s", cascade.time_limit_s,
+                 "skip once this much time has passed: the VM's time left (cascade)");
   CLI11_PARSE(app, argc, argv);
   const double tick_ms = 1000.0 / rate_hz;
-
-  // Everything in memory before the scenario: a page fault served over 9p in the TCG VM
-  // stalls for hundreds of milliseconds.
+  const int64_t t_lock = occ::MonotonicUs();
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::printf("probe: mlockall failed\n");
+  if (!cascade.mission.empty()) {
+    std::printf("probe: observer up at %.2f s of the VM's clock, mlockall took %.0f ms\n",
+                occ::MonotonicUs() / 1e6, (occ::MonotonicUs() - t_lock) / 1e3);
+    if (cascade.ready_file.empty() || cascade.done_file.empty()) {
+      std::fprintf(stderr, "--cascade-mission needs --ready-file and --done-file\n");
+      return 100;
+    }
+    cascade.lcm_url = lcm_url;
+    cascade.rate_hz = rate_hz;
+    try {
+      return occ::vm_probe::RunCascade(cascade);
+    } catch (const occ::ConfigError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 100;
+    }
+  }
+  if (fifo.empty() || events_file.empty() || bridge_pid <= 0 || bridge_log.empty()) {
+    std::fprintf(stderr, "the scenario needs --fifo, --events, --bridge-pid and --bridge-log\n");
+    return 100;
+  }
+
+  // Everything in memory before the scenario (mlockall above): a page fault served over 9p
+  // in the TCG VM stalls for hundreds of milliseconds.
   Probe p(occ::ResolveLcmUrl(lcm_url), fifo);
   (void)ReadEvents(events_file);
   if (!p.good()) {
