@@ -75,22 +75,21 @@ done
 # as in config/graphs/sim.yaml without feedforward and feedback (the drivetrain takes
 # planar control's plan); the mission on the wall clock, as a realtime source is.
 # Everything that reads LCM is started before the bridge (the clock) and the emulator, so
-# that nothing is loaded while the ticks run: loading a program over 9p then stalls the TCG
-# VM (QEMU serves 9p beside the vCPU) long enough for the drives' heartbeat consumers to
-# fault. occ_teleop, started too, blocks on opening its mission file, a FIFO that gets the
-# mission once the observer says ready (its wall clock starts then). A short run on memq://
-# beforehand reads its pages, which open descriptors keep cached (9p without a cache drops
-# an inode's pages when nothing holds it).
+# that nothing is loaded while the ticks run: a page read over 9p then stalls the TCG VM
+# (QEMU serves 9p beside the vCPU) long enough for the drives' heartbeat consumers to
+# fault. For the same reason the observer keeps the nodes' binaries and libraries resident
+# (--resident; the bridge and the emulator lock their own). occ_teleop, started too, blocks
+# on opening its mission file, a FIFO that gets the mission once the observer says ready
+# (its wall clock starts then).
 cpu_s() { awk '{printf "%.1f", ($14 + $15) / 100}' "/proc/$1/stat" 2>/dev/null; }  # utime+stime
 since() { awk -v a="$1" '{printf "%.1f", $1 - a}' /proc/uptime; }
 mission=test/qemu/vm_mission.yaml
 mission_text=$(cat "$mission")
-exec 4<"$bin/occ_teleop"
-evdev=$(ldd "$bin/occ_teleop" | awk '/libevdev/ {print $3}')
-[ -z "$evdev" ] || exec 5<"$evdev"
-printf 'segments:\n  - {duration_s: 0.1}\nend_hold_s: 0.1\n' >/tmp/warm.yaml
-timeout 30 "$bin/occ_teleop" --source mission --mission /tmp/warm.yaml --clock wall \
-  --config config/teleop.yaml --lcm-url memq:// >/dev/null 2>&1
+set --  # the observer's --resident list: the nodes' binaries and their libraries
+for node in occ_teleop occ_planar_control occ_drivetrain; do
+  set -- "$@" --resident "$bin/$node"
+  for lib in $(ldd "$bin/$node" | awk '$3 ~ /^\// {print $3}'); do set -- "$@" --resident "$lib"; done
+done
 # The VM is killed after OCC_VM_TIMEOUT (vm_run.sh: 120 s by default). An attempt takes
 # about 10 s where the VM holds the cycle, but 30 s and more where it crawls: the observer
 # skips once the VM's uptime reaches 105 s, and no attempt begins with less than 30 s left.
@@ -111,7 +110,7 @@ for rate in $cascade_rates; do
   exec 3<>/tmp/cascade.fifo
   ( (rt 20 "$probe" --cascade-mission "$mission" --robot config/robot.yaml \
       --ready-file /tmp/cascade.fifo --done-file /tmp/mission.done \
-      --drivetrain-log /tmp/drivetrain.log --rate-hz "$rate" --time-limit-s "$left" \
+      --drivetrain-log /tmp/drivetrain.log --rate-hz "$rate" --time-limit-s "$left" "$@" \
       >/tmp/probe.log 2>&1)
     code=$?; echo exited >&3; exit $code ) &
   observer=$!
@@ -155,7 +154,6 @@ for rate in $cascade_rates; do
   [ "$rc" -eq 77 ] || break
 done
 if [ "$rc" -ne 77 ] && [ "$final" -eq 77 -o "$final" -eq 0 ]; then final=$rc; fi
-exec 4<&- 5<&-
 rc=$final
 [ "$startup_fail" -eq 0 ] || rc=1
 exit $rc

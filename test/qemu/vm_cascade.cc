@@ -1,6 +1,9 @@
 #include "vm_cascade.h"
 
+#include <elf.h>
+#include <fcntl.h>
 #include <poll.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -195,6 +198,34 @@ CpuTimes ReadCpuTimes() {
   return c;
 }
 
+// Maps the loadable part of each ELF file (up to the end of its last PT_LOAD segment, not
+// the debug sections) for the probe's lifetime; mlockall(MCL_FUTURE) keeps it in memory. The
+// nodes executing these files then never wait for a page read over 9p, which stalls the
+// TCG VM long enough for the drives' heartbeat consumers to fault. Returns the bytes mapped.
+size_t KeepResident(const std::vector<std::string>& files) {
+  size_t total = 0;
+  for (const std::string& file : files) {
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    Elf64_Ehdr eh{};
+    size_t end = 0;
+    if (::pread(fd, &eh, sizeof eh, 0) == static_cast<ssize_t>(sizeof eh) &&
+        std::memcmp(eh.e_ident, ELFMAG, SELFMAG) == 0) {
+      for (int i = 0; i < eh.e_phnum; ++i) {
+        Elf64_Phdr ph{};
+        if (::pread(fd, &ph, sizeof ph, eh.e_phoff + i * eh.e_phentsize) !=
+            static_cast<ssize_t>(sizeof ph))
+          break;
+        if (ph.p_type == PT_LOAD) end = std::max<size_t>(end, ph.p_offset + ph.p_filesz);
+      }
+    }
+    if (end > 0 && ::mmap(nullptr, end, PROT_READ, MAP_SHARED | MAP_POPULATE, fd, 0) != MAP_FAILED)
+      total += end;
+    ::close(fd);  // the mapping holds the file
+  }
+  return total;
+}
+
 // The exit code the script wrote to `path`, once the line is complete.
 bool ReadExitCode(const std::string& path, int* code) {
   FILE* f = std::fopen(path.c_str(), "r");
@@ -343,6 +374,12 @@ int RunCascade(const CascadeOptions& o) {
   const int64_t window_ticks = static_cast<int64_t>(std::ceil(8.0 * tau_s * o.rate_hz)) + 3 + 5;
   const double window_ms = window_ticks * tick_ms, tol_rad_s = 1.0;
 
+  if (!o.resident.empty()) {
+    const int64_t t0 = MonotonicUs();
+    const size_t bytes = KeepResident(o.resident);
+    std::printf("probe: %zu files kept resident, %.1f MB, in %.0f ms\n", o.resident.size(),
+                bytes / 1e6, (MonotonicUs() - t0) / 1e3);
+  }
   Recorder r(ResolveLcmUrl(o.lcm_url));
   if (!r.good()) {
     std::fprintf(stderr, "LCM init failed\n");

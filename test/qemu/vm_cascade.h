@@ -12,6 +12,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace occ::vm_probe {
 
@@ -26,6 +27,8 @@ struct CascadeOptions {
   std::string drivetrain_log;  // occ_drivetrain's log ("HOLD at tick N" lines)
   double rate_hz = 500.0;      // the bridge's CAN cycle
   double time_limit_s = 0.0;   // > 0: skip (77) once this much time has passed
+  // ELF files (the nodes' binaries and libraries) kept in memory while the probe runs.
+  std::vector<std::string> resident;
 };
 
 // Exit code: 0 all passed, 77 not judgeable here (the VM cannot hold the cycle, or only

@@ -215,6 +215,9 @@ int main(int argc, char** argv) {
   app.add_option("--drivetrain-log", cascade.drivetrain_log, "occ_drivetrain's log (cascade)");
   app.add_option("--time-limit-s", cascade.time_limit_s,
                  "skip once this much time has passed: the VM's time left (cascade)");
+  app.add_option("--resident", cascade.resident,
+                 "ELF file whose loadable part is kept in memory while the probe runs (cascade; "
+                 "repeatable)");
   CLI11_PARSE(app, argc, argv);
   const double tick_ms = 1000.0 / rate_hz;
   const int64_t t_lock = occ::MonotonicUs();
