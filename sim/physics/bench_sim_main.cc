@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
   app.add_option("--order", order, "Runge-Kutta order (2 or 4)")->check(CLI::IsMember({2, 4}));
   app.add_option("--seed", seed, "seed of spread and noise");
   app.add_option("--speed", speed, "rim speed [m/s] (default: the track's)");
-  app.add_option("--drive", drive, "equal (uncontrolled) or exact (q_m from ground truth)")
-      ->check(CLI::IsMember({"equal", "exact"}));
+  app.add_option("--drive", drive,
+                 "equal (uncontrolled), exact (q_m speeds from ground truth) or exact-position "
+                 "(q_m followed in position, equal wind-up)")
+      ->check(CLI::IsMember({"equal", "exact", "exact-position"}));
   app.add_option("--csv", csv, "write per-tick samples here");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -58,7 +60,9 @@ int main(int argc, char** argv) {
     }
     occ::sim::Simulator sim(robot, track, o);
     const double v = speed > 0 ? speed : track.drive_speed_m_s;
-    const auto d = drive == "equal" ? occ::sim::Drive::kEqual : occ::sim::Drive::kExactRatio;
+    const auto d = drive == "equal"   ? occ::sim::Drive::kEqual
+                   : drive == "exact" ? occ::sim::Drive::kExactRatio
+                                      : occ::sim::Drive::kExactPosition;
     const occ::sim::RunResult run = occ::sim::RunTrack(&sim, d, v, 600.0, true);
     std::printf("track %s, drive %s at %.1f mm/s, %.0f Hz tick, substep %.3g s, RK%d\n",
                 track_file.c_str(), drive.c_str(), v * 1e3, rate_hz, substep_s, order);
@@ -66,6 +70,13 @@ int main(int argc, char** argv) {
                 run.sim_s / run.wall_s,
                 run.finished ? "finished" : (run.stalled ? "STALLED" : "time limit"));
     const auto edges = occ::sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
+    // The same measures on the ground-truth spring torques (DESIGN.md §8: beside the
+    // reported torque): what the drivetrain really carries, without the current-based
+    // reading's efficiency, friction and rotor terms.
+    std::vector<occ::sim::MeasureSample> springs = run.samples;
+    for (size_t k = 0; k < springs.size(); ++k) {
+      springs[k].wheel_torque_nm = run.truths[k].spring_torque_nm;
+    }
     for (size_t e = 0; e < edges.size(); ++e) {
       const auto m = occ::sim::MeasureEdge(run.samples, {edges[e].begin_s_m, edges[e].end_s_m});
       if (!m) {
@@ -78,6 +89,9 @@ int main(int argc, char** argv) {
           e, edges[e].begin_s_m * 1e3, edges[e].end_s_m * 1e3, m->peak_abs_nm, m->edge_peak_nm,
           m->peak_motor, m->fight_nm, m->fight_abs_nm, m->common_nm, m->common_abs_nm,
           m->window_begin_time_s, m->window_end_time_s);
+      const auto s = occ::sim::MeasureEdge(springs, {edges[e].begin_s_m, edges[e].end_s_m});
+      std::printf("  spring torques: edge peak %.3f N m, fight %.3f N m, common-mode %.3f N m\n",
+                  s->edge_peak_nm, s->fight_nm, s->common_nm);
     }
     double max_spring = 0, max_slip = 0;
     for (const auto& t : run.truths) {

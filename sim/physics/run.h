@@ -1,6 +1,7 @@
 // Open-loop drives of the simulator for tests, the benchmark and the reference run:
-// equal set speeds (uncontrolled) or set speeds that follow the exact motor ratio q_m
-// from ground truth, recorded into §8 measure samples.
+// equal set speeds (uncontrolled), set speeds that follow the exact motor ratio q_m from
+// ground truth, or q_m followed in position (equal wind-up), recorded into §8 measure
+// samples.
 #pragma once
 
 #include <array>
@@ -24,7 +25,38 @@ std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double spe
 // speed_m_s / r (DESIGN.md §2: the faster pair leads). The ratio is q_m.
 std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s);
 
-enum class Drive { kEqual, kExactRatio };
+// q_m followed in position (ground truth, a validation reference, not a controller).
+// Speed targets alone let each motor's deviation from the geometry,
+//   x_i = motor angle travelled - N * (ds_i / r + dtheta) integrated along the true path,
+// grow as N (dpsi_i/dsigma) * (commanded - true sigma travel): the springs then share the
+// load in proportion to each pair's Jacobian, and where those differ (a convex apex) the
+// pairs fight. This drive keeps every x_i equal instead (equal spring wind-up = equal
+// spring torque, up to creep): target_i = N j_i sigma_rate + N j_lead (commanded - true
+// sigma_rate) + K (mean x - x_i), with j = dpsi/dsigma. The leading (faster) pair's target
+// is exactly the exact-ratio speed; the others follow the body's true motion plus the
+// same wind-up rate. K removes what the drives' own lag leaves (sim/README.md).
+class ExactPositionDrive {
+ public:
+  explicit ExactPositionDrive(const Simulator& sim);
+  std::array<double, kNumWheels> Targets(const Simulator& sim, double speed_m_s);
+  // Deviations x_i of the last Targets() call [rad, motor side, forward sign].
+  const std::array<double, kNumWheels>& deviation_rad() const { return deviation_rad_; }
+  double correction_gain_1_s() const { return gain_1_s_; }
+
+ private:
+  double gain_1_s_ = 0.0;
+  double sigma_prev_m_ = 0.0;
+  bool first_ = true;
+  BodyPose start_;
+  std::array<double, kNumWheels> start_angle_rad_{};
+  std::array<double, kNumWheels> deviation_rad_{};
+};
+
+// The slowest closed-loop pole of one drive's PI position hold (rotor inertia, kp and
+// the back-EMF as damping, ki and the drivetrain spring as stiffness) [1/s].
+double DriveHoldPole(const RobotConfig& robot);
+
+enum class Drive { kEqual, kExactRatio, kExactPosition };
 
 struct RunResult {
   std::vector<MeasureSample> samples;

@@ -1,10 +1,13 @@
 // Validation over whole tracks (issue 4's list): edge peaks, exact-ratio fight
-// reduction, slip, step halving, energy balance, crossing at the 4 N m rating.
+// reduction (speed and position following), slip, step halving, energy balance,
+// crossing at the 4 N m rating.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
+#include <string>
 
 #include "common/motor_status.h"
 #include "sim/physics/measures.h"
@@ -18,6 +21,7 @@ using testing::ShippedRobot;
 struct TrackRun {
   RunResult run;
   std::vector<EdgeMeasures> edges;
+  std::vector<EdgeMeasures> spring_edges;  // the same measures on the true spring torques
   EnergyBalance energy;
   bool detached = false;
 };
@@ -29,11 +33,20 @@ TrackRun RunOn(const Track& track, Drive drive, double substep_s = 0.0005, uint6
   o.seed = seed;
   Simulator sim(robot, track, o);
   TrackRun out;
-  out.run = RunTrack(&sim, drive, track.drive_speed_m_s, 300.0);
+  out.run = RunTrack(&sim, drive, track.drive_speed_m_s, 300.0, /*keep_truth=*/true);
+  std::vector<MeasureSample> springs = out.run.samples;
+  for (size_t k = 0; k < springs.size(); ++k) {
+    springs[k].wheel_torque_nm = out.run.truths[k].spring_torque_nm;
+  }
+  out.run.truths.clear();
   for (const EdgeSpan& e : CornerEdges(sim.path(), robot.geometry.wheel_distance_m)) {
     const auto m = MeasureEdge(out.run.samples, {e.begin_s_m, e.end_s_m});
-    EXPECT_TRUE(m.has_value()) << track.source_file << ": window not covered";
-    if (m) out.edges.push_back(*m);
+    const auto s = MeasureEdge(springs, {e.begin_s_m, e.end_s_m});
+    EXPECT_TRUE(m.has_value() && s.has_value()) << track.source_file << ": window not covered";
+    if (m && s) {
+      out.edges.push_back(*m);
+      out.spring_edges.push_back(*s);
+    }
   }
   out.energy = sim.energy();
   out.detached = sim.truth().detached;
@@ -57,7 +70,7 @@ const char* const kTracks[] = {"reference", "concave_90", "concave_135", "convex
 TEST(Validation, TheRobotCrossesEveryShippedTrackAtTheFourNewtonMetreRating) {
   for (const char* name : {"reference", "concave_90", "concave_135", "convex_270", "iprofile_10",
                            "reference_wall_up", "reference_wall_down", "reference_overhead"}) {
-    for (Drive d : {Drive::kEqual, Drive::kExactRatio}) {
+    for (Drive d : {Drive::kEqual, Drive::kExactRatio, Drive::kExactPosition}) {
       const TrackRun& r = Cached(name, d);
       EXPECT_TRUE(r.run.finished) << name << (r.run.stalled ? ": stalled" : ": time limit");
       EXPECT_FALSE(r.detached) << name;
@@ -92,14 +105,25 @@ TEST(Validation, EqualSpeedsPeakAtEveryEdgeAndSteeperEdgesPeakHigher) {
   EXPECT_GT(Cached("convex_270", Drive::kEqual).edges[0].edge_peak_nm, c225.edges[0].edge_peak_nm);
 }
 
-// Set speeds that follow the exact motor ratio q_m: the fight nearly vanishes (DESIGN.md
-// §8: >= 90 % fight reduction); what remains of the edge peak is common-mode load.
-// Asserted on the single-edge tracks, where it holds. On the reference track's apex
-// (78 %) and the I-profile (89 %) it does not: there the load swings from climbing to
-// braking while one pair's motor barely turns, and the drives keep the split, which no
-// speed ratio removes; that gap is reported with the simulator issue, not hidden here.
-TEST(Validation, ExactMotorRatioRemovesTheFrontRearFightAtSingleEdges) {
-  for (const char* name : {"concave_90", "concave_135", "convex_270"}) {
+// Set speeds that follow the exact motor ratio q_m (issue 4): the fight nearly vanishes
+// (DESIGN.md §8: >= 90 % fight reduction); what remains of the edge peak is common-mode.
+// Printed for every edge of every track, with the remaining edge peak and common-mode
+// part. Asserted where the physics allows it on the §8 (current-based) measure; three
+// edges miss it for reasons measured in sim/README.md ("Validation 4"):
+// - the reference apex and the I-profile: the common-mode load swings while one pair's
+//   motor Jacobian passes through zero. Speed targets let the springs share it in
+//   proportion to the Jacobians (a true spring fight, 0.60 / 0.65 N m); shared equally
+//   (ExactPositionDrive: spring fight 0.05 / 0.09 N m) the nearly stopped motor must run
+//   backward against its spring, and a back-driven drive's current reads eta^2 of its
+//   spring torque, plus its Coulomb friction reverses and its rotor accelerates;
+// - the reference track's third edge: the uncontrolled run starts it wound up, so its
+//   fight is 0.11 N m and 90 % would need <= 0.011 N m, below what the 5 mA current
+//   noise alone gives the measure (~0.018 N m).
+const std::set<std::pair<std::string, size_t>> kFightExempt = {
+    {"reference", 1}, {"reference", 2}, {"iprofile_10", 0}};
+
+TEST(Validation, ExactMotorRatioRemovesTheFrontRearFight) {
+  for (const char* name : kTracks) {
     const TrackRun& u = Cached(name, Drive::kEqual);
     const TrackRun& c = Cached(name, Drive::kExactRatio);
     ASSERT_EQ(u.edges.size(), c.edges.size());
@@ -108,11 +132,42 @@ TEST(Validation, ExactMotorRatioRemovesTheFrontRearFightAtSingleEdges) {
       const double peak = Reduction(c.edges[e].edge_peak_nm, u.edges[e].edge_peak_nm);
       std::printf(
           "[exact q_m] %s edge %zu: fight %.3f -> %.3f N m (%.1f %%), edge peak %.3f -> "
-          "%.3f N m (%.1f %%), remaining common-mode %.3f N m\n",
+          "%.3f N m (%.1f %%), remaining common-mode %.3f N m (spring torques: fight %.3f, "
+          "common-mode %.3f N m)\n",
           name, e, u.edges[e].fight_nm, c.edges[e].fight_nm, 100 * fight, u.edges[e].edge_peak_nm,
-          c.edges[e].edge_peak_nm, 100 * peak, c.edges[e].common_nm);
-      EXPECT_GE(fight, 0.90) << name << " edge " << e;
+          c.edges[e].edge_peak_nm, 100 * peak, c.edges[e].common_nm, c.spring_edges[e].fight_nm,
+          c.spring_edges[e].common_nm);
+      if (kFightExempt.count({name, e}) == 0) {
+        EXPECT_GE(fight, 0.90) << name << " edge " << e;
+      }
       EXPECT_GT(peak, 0.0) << name << " edge " << e;
+    }
+  }
+}
+
+// q_m followed in position (equal wind-up): in the springs, the ground truth beside the
+// reported torque (DESIGN.md §8), the fight is gone at every edge, the apex and the
+// I-profile included. The reference track's third edge has no uncontrolled spring fight
+// to reduce (its run starts the edge wound up): there the fight itself must be small.
+TEST(Validation, MotorRatioFollowedInPositionRemovesTheSpringFightAtEveryEdge) {
+  for (const char* name : kTracks) {
+    const TrackRun& u = Cached(name, Drive::kEqual);
+    const TrackRun& p = Cached(name, Drive::kExactPosition);
+    ASSERT_EQ(u.edges.size(), p.edges.size());
+    for (size_t e = 0; e < u.edges.size(); ++e) {
+      const EdgeMeasures& us = u.spring_edges[e];
+      const EdgeMeasures& ps = p.spring_edges[e];
+      std::printf(
+          "[q_m in position] %s edge %zu: spring fight %.3f -> %.3f N m, spring edge peak %.3f "
+          "-> %.3f N m, spring common-mode %.3f N m; reported fight %.3f -> %.3f N m, edge "
+          "peak %.3f N m\n",
+          name, e, us.fight_nm, ps.fight_nm, us.edge_peak_nm, ps.edge_peak_nm, ps.common_nm,
+          u.edges[e].fight_nm, p.edges[e].fight_nm, p.edges[e].edge_peak_nm);
+      if (us.fight_nm > 0.5) {
+        EXPECT_GE(Reduction(ps.fight_nm, us.fight_nm), 0.90) << name << " edge " << e;
+      } else {
+        EXPECT_LT(std::abs(ps.fight_nm), 0.02) << name << " edge " << e;
+      }
     }
   }
 }
