@@ -133,17 +133,16 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
         flush();
         continue;
       }
-      // Every wheel of the rigid body rolls the same distance on a straight run, so a
-      // wheel's encoder travel beyond the mean of the four is its spring's extra wind-up.
-      // NaN where another drive is not usable: its spring's load is unknown then.
-      double travel[kNumWheels], mean_travel = 0.0;
+      // A wheel's encoder travel beyond the rigid body's motion is its spring's extra
+      // wind-up. NaN where another drive is not usable: its spring's load is unknown then.
+      std::array<double, kNumWheels> travel;
       for (int j = 0; j < kNumWheels; ++j) {
         travel[j] = Usable(m[k], j) ? robot.motor_sign[j] *
                                           (m[k].position_rad[j] - first.position_rad[j]) / gear
                                     : NAN;
-        mean_travel += travel[j] / kNumWheels;
       }
-      const double fight = robot.motor_sign[i] * fight_gain * (travel[i] - mean_travel);
+      const double fight =
+          robot.motor_sign[i] * fight_gain * WindupBeyondBodyMotion(robot, travel, i);
       seg.push_back({m[k].utime * 1e-6, m[k].voltage_v[i], m[k].current_a[i],
                      (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt, fight});
     }
@@ -411,6 +410,28 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
 }
 
 }  // namespace
+
+double WindupBeyondBodyMotion(const RobotConfig& robot,
+                              const std::array<double, kNumWheels>& travel_rad, int wheel) {
+  // The body's two directions in the space of the four travels: common (all ones) and
+  // yaw (each wheel's lateral lever, made orthogonal to the common one). The wind-up is
+  // what is left after projecting both out.
+  std::array<double, kNumWheels> yaw;
+  double yaw_mean = 0.0, mean = 0.0;
+  for (int j = 0; j < kNumWheels; ++j) {
+    yaw[j] = (IsLeft(j) ? -1.0 : 1.0) *
+             (IsFront(j) ? robot.geometry.w_front_m : robot.geometry.w_rear_m);
+    yaw_mean += yaw[j] / kNumWheels;
+    mean += travel_rad[j] / kNumWheels;
+  }
+  double yaw_norm2 = 0.0, along_yaw = 0.0;
+  for (int j = 0; j < kNumWheels; ++j) {
+    yaw[j] -= yaw_mean;
+    yaw_norm2 += yaw[j] * yaw[j];
+    along_yaw += yaw[j] * travel_rad[j];
+  }
+  return travel_rad[wheel] - mean - yaw[wheel] * along_yaw / yaw_norm2;
+}
 
 MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& nominal,
                          const MotorFitOptions& options) {

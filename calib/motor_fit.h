@@ -8,6 +8,7 @@
 //   --> estimates with standard deviations (covariance), residual RMS, predictions
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -72,6 +73,13 @@ struct MotorFitResult {
   std::vector<ElectricalRow> electrical;
   std::vector<MechanicalRow> mechanical;
 };
+
+// Spring wind-up of `wheel` [rad, wheel side] from the four wheels' encoder travel since
+// the start (wheel side, forward sign, order FL, FR, RR, RL): the travel beyond the rigid
+// body's own motion on a flat plate, which moves the four wheels forward together and, in
+// yaw, each by its lateral lever (calib/README.md, "Mechanical"). NaN if a travel is.
+double WindupBeyondBodyMotion(const RobotConfig& robot,
+                              const std::array<double, kNumWheels>& travel_rad, int wheel);
 
 // Throws std::runtime_error if no run has usable ticks (enabled drives, consecutive seqs).
 MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& nominal,

@@ -96,6 +96,27 @@ TEST(CalibrationResiduals, VanishAtTheModelsTruth) {
   EXPECT_NEAR(res, 0.0, 1e-12);
 }
 
+// The body's own motion on a flat plate (all four wheels forward together, and yaw, each
+// wheel by its lateral lever) winds up no spring; a wind-up pattern outside both
+// directions is returned as it is.
+TEST(CalibrationFight, WindupIgnoresTheBodysTravelAndYaw) {
+  const RobotConfig robot;
+  const double wf = robot.geometry.w_front_m, wr = robot.geometry.w_rear_m;
+  // Order FL, FR, RR, RL; left wheels at -w, right at +w.
+  const std::array<double, kNumWheels> lever = {-wf, wf, wr, -wr};
+  // Orthogonal to the common direction and to the yaw levers.
+  const std::array<double, kNumWheels> windup = {2e-4, 2e-4, -2e-4, -2e-4};
+  std::array<double, kNumWheels> travel;
+  for (int j = 0; j < kNumWheels; ++j)
+    travel[j] = 1.7 + 0.04 * lever[j] / robot.geometry.wheel_radius_m;
+  for (int j = 0; j < kNumWheels; ++j)
+    EXPECT_NEAR(WindupBeyondBodyMotion(robot, travel, j), 0.0, 1e-12);
+  for (int j = 0; j < kNumWheels; ++j) travel[j] += windup[j];
+  for (int j = 0; j < kNumWheels; ++j) {
+    EXPECT_NEAR(WindupBeyondBodyMotion(robot, travel, j), windup[j], 1e-12) << j;
+  }
+}
+
 // A synthetic log of DC motors that follow the electrical model exactly.
 fs::path WriteLog(const std::string& name, bool constant_speed) {
   const fs::path path = fs::temp_directory_path() / (name + std::to_string(getpid()) + ".lcmlog");
