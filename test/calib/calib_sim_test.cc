@@ -1,9 +1,10 @@
 // End to end: a robot file with motor constants unlike the defaults (random, seeded), the
 // calibration mission recorded in the simulator through the launcher's sim graph, then
-// occ_calibrate. Resistance, back-EMF, torque constant and (effective) Coulomb friction
-// must be within 2 % of the simulated motor's. The viscous friction (2-3 % off), the
-// inertia (not fitted by default) and the standard deviations' coverage (systematic
-// errors of 2-6 sigma) are printed, not asserted: they miss the targets
+// occ_calibrate. Resistance, back-EMF, torque constant and the (effective) viscous and
+// Coulomb friction must be within 2 % of the simulated motor's, and the standard
+// deviations of all but the Coulomb friction must cover their errors (3 sigma). The
+// Coulomb friction's error is systematic (+0.2 ... +0.6 %, beyond its sigma in other
+// draws) and the inertia is not fitted by default: printed, not asserted
 // (calib/README.md, "Known gaps"). The truth comes from the simulator's own drawn motors
 // and the model's equations (effective friction and inertia at the motor).
 #include <gtest/gtest.h>
@@ -31,7 +32,14 @@ struct Truth {
   double r, ke, kt, b, tc, j;
 };
 
-// The simulated motor as the calibration defines its constants (calib/README.md).
+// The simulated motor as the calibration defines its constants (calib/README.md). At a
+// steady speed w on flat ground the simulator's motor carries
+//   k_t i = b w + tau_c s(w) + (r mu_r N_mean + k (delta_i - delta_mean)) / (N eta)
+// with the spring wind-ups delta (the fit's fight term, from the encoders): no reflected
+// term is proportional to w, so the viscous friction is the motor's own. What the model
+// leaves out is small and not viscous-like: the gear's power blend takes about
+// (1/eta - eta)/2 * P_s / w off the load (3 uN m at 150 rad/s), the rolling resistance's
+// sign regularisation 0.2 % of it at 150 rad/s.
 Truth TruthOf(const sim::MotorInstance& m, const RobotConfig& robot) {
   const double gear = robot.gear_ratio, r = robot.geometry.wheel_radius_m;
   const double normal = robot.magnet_force_n + robot.mass_kg * 9.81 / kNumWheels;
@@ -47,7 +55,7 @@ int Shell(const std::string& command) {
   return std::system(command.c_str());
 }
 
-TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndCoulombWithinTwoPercent) {
+TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndFrictionWithinTwoPercent) {
   const fs::path dir = fs::temp_directory_path() / ("occ_calib_sim_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -105,14 +113,15 @@ TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndCoulombWit
     struct Expected {
       const char* key;
       double truth;
-      bool asserted;
+      bool asserted;  // within 2 %
+      bool covered;   // error within 3 sigma
     };
-    const Expected expected[] = {{"resistance_ohm", t.r, true},
-                                 {"back_emf_v_s_rad", t.ke, true},
-                                 {"torque_constant_nm_a", t.kt, true},
-                                 {"coulomb_friction_nm", t.tc, true},
-                                 {"viscous_friction_nm_s_rad", t.b, false},
-                                 {"inertia_kg_m2", t.j, false}};
+    const Expected expected[] = {{"resistance_ohm", t.r, true, true},
+                                 {"back_emf_v_s_rad", t.ke, true, true},
+                                 {"torque_constant_nm_a", t.kt, true, true},
+                                 {"coulomb_friction_nm", t.tc, true, false},
+                                 {"viscous_friction_nm_s_rad", t.b, true, true},
+                                 {"inertia_kg_m2", t.j, false, false}};
     EXPECT_NEAR(model.motors[i].torque_gain_nm_a,
                 fit[names[i]]["torque_constant_nm_a"]["value"].as<double>() * nominal.gear_ratio *
                     nominal.gear_efficiency,
@@ -125,9 +134,15 @@ TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndCoulombWit
       const double error = value - x.truth;
       std::printf("%s %-26s truth %.5g fitted %.5g error %+.3f %% sigma %.3f %% (%.1f sigma)%s\n",
                   names[i], x.key, x.truth, value, 100 * error / x.truth, 100 * sigma / x.truth,
-                  error / sigma, x.asserted ? "" : "  [not asserted]");
+                  error / sigma,
+                  !x.asserted  ? "  [not asserted]"
+                  : !x.covered ? "  [sigma coverage not asserted]"
+                               : "");
       if (x.asserted) {
         EXPECT_LE(std::abs(error), 0.02 * x.truth) << names[i] << " " << x.key;
+      }
+      if (x.covered) {
+        EXPECT_LE(std::abs(error), 3.0 * sigma) << names[i] << " " << x.key;
       }
     }
   }
