@@ -70,8 +70,12 @@ int RunNode(lcm::LCM& lcm, const HealthCounters& counters, const RunOptions& opt
     const int64_t now = MonotonicUs();
     if (options.on_wall) options.on_wall(now);
     if (now >= next_health_us) {
-      const occ::health_t h = ToLcm(options.node_name, counters, WallUs());
-      lcm.publish(channel::kHealth, &h);
+      if (options.publish_health) {
+        options.publish_health();
+      } else {
+        const occ::health_t h = ToLcm(options.node_name, counters, WallUs());
+        lcm.publish(channel::kHealth, &h);
+      }
       next_health_us = now + period_us;
       if (options.on_idle) options.on_idle();
     }
@@ -86,8 +90,12 @@ int RunNode(lcm::LCM& lcm, const HealthCounters& counters, const RunOptions& opt
     const int ready = poll(&pfd, 1, wait_ms);
     if (ready > 0) {
       if (lcm.handle() != 0) return 1;
-      // Drain whatever else is queued without waiting.
-      while (lcm.handleTimeout(0) > 0) {
+      // Drain whatever else is queued without waiting, the wall-clock deadline between.
+      while (true) {
+        if (options.on_wall) options.on_wall(MonotonicUs());
+        const int handled = lcm.handleTimeout(0);
+        if (handled < 0) return 1;
+        if (handled == 0) break;
       }
     }
   }

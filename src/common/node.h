@@ -92,10 +92,14 @@ struct RunOptions {
   std::chrono::milliseconds health_period{100};
   std::function<void()> on_idle;  // called at least every health period
   std::function<bool()> keep_going;
-  // A node's wall-clock deadline (a bounded wait): called with the monotonic time every
-  // turn, and polled for no longer than until deadline_us() (< 0: no deadline).
+  // A node's wall-clock deadline (a bounded wait): called with the monotonic time before
+  // every message handled (also between the messages of one drained burst, so that a
+  // deadline that passed is acted on before the next input), and polled for no longer than
+  // until deadline_us() (< 0: no deadline).
   std::function<void(int64_t now_us)> on_wall;
   std::function<int64_t()> deadline_us;
+  // Replaces publishing `counters` (a process hosting several stages sums theirs).
+  std::function<void()> publish_health;
 };
 int RunNode(lcm::LCM& lcm, const HealthCounters& counters, const RunOptions& options);
 

@@ -5,7 +5,6 @@
 //           carry the stage's prefix: --ff-mode, --fb-input, --dt-setpoint-channel, ...)
 //   out: OCC_HEALTH for every hosted stage under its name, and for the process (--name)
 //   The stages' node objects are the nodes' own (feedback: feedback/feedback_node.h).
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +13,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "common/robot_config.h"
 #include "drivetrain/drivetrain_node.h"
 #include "feedback/feedback_config.h"
@@ -118,32 +118,28 @@ void PublishHealth(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
   lcm.publish(occ::channel::kHealth, &m);
 }
 
-// As RunPlanarNode: one message per turn, the wall-clock deadlines of planar control and
-// the drivetrain between.
-int Loop(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
-  std::atomic<bool>& stop = occ::InstallStopSignals();
-  constexpr int64_t kHealthPeriodUs = 100000;
-  int64_t next_health_us = occ::MonotonicUs();
-  while (!stop.load()) {
-    const int64_t now = occ::MonotonicUs();
-    if (h.planar) h.planar->OnWall(now);
-    if (h.drivetrain) h.drivetrain->OnWall(now);
-    if (now >= next_health_us) {
-      PublishHealth(lcm, f, h);
-      next_health_us = now + kHealthPeriodUs;
-    }
-    int64_t until = next_health_us;
-    if (h.planar && h.planar->deadline_us() >= 0) until = std::min(until, h.planar->deadline_us());
-    if (h.drivetrain && h.drivetrain->deadline_us() >= 0) {
-      until = std::min(until, h.drivetrain->deadline_us());
-    }
-    const int wait_ms = static_cast<int>(std::max<int64_t>(0, (until - now + 999) / 1000));
-    pollfd pfd{lcm.getFileno(), POLLIN, 0};
-    if (poll(&pfd, 1, wait_ms) > 0) {
-      if (lcm.handleTimeout(0) < 0) return 1;
-    }
+// The hosted stages' wall-clock deadlines (planar control's, the drivetrain's), the
+// earliest first; < 0: none.
+int64_t EarliestDeadline(const Hosted& h) {
+  int64_t until = -1;
+  for (const int64_t d :
+       {h.planar ? h.planar->deadline_us() : -1, h.drivetrain ? h.drivetrain->deadline_us() : -1}) {
+    if (d >= 0 && (until < 0 || d < until)) until = d;
   }
-  return 0;
+  return until;
+}
+
+int Loop(lcm::LCM& lcm, const Flags& f, const Hosted& h) {
+  occ::RunOptions options;
+  options.node_name = f.name;
+  options.on_wall = [&h](int64_t now_us) {
+    if (h.planar) h.planar->OnWall(now_us);
+    if (h.drivetrain) h.drivetrain->OnWall(now_us);
+  };
+  options.deadline_us = [&h] { return EarliestDeadline(h); };
+  options.publish_health = [&] { PublishHealth(lcm, f, h); };
+  const occ::HealthCounters unused;  // publish_health sums the stages' own
+  return occ::RunNode(lcm, unused, options);
 }
 
 }  // namespace
@@ -160,20 +156,14 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"planar_control", "feedforward", "feedback", "drivetrain"}));
   app.add_option("--robot", f.robot, "robot config")->capture_default_str();
-  app.add_option("--lcm-queue", f.lcm_queue,
-                 "capacity of each hosted stage's input subscription queues (1: DESIGN.md §3; "
-                 "a replay raises it: tools/replay.py)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  occ::AddLcmQueueFlag(app, &f.lcm_queue);
   auto* planar = app.add_option_group("planar_control");
   planar->add_option("--planar-config", f.planar_config, "planar control config")
       ->capture_default_str();
   planar->add_flag("--teleop-sync-from-start", f.teleop_sync_from_start,
                    "wait for the tick-stamped teleop command from the first tick (lockstep)");
-  planar
-      ->add_option("--teleop-sync-wait-s", f.teleop_sync_wait_s,
-                   "override the config's teleop_sync_wait_s")
-      ->check(CLI::Range(0.0, 10.0));
+  occ::AddSyncWaitFlag(*planar, "--teleop-sync-wait-s", "teleop_sync_wait_s",
+                       &f.teleop_sync_wait_s);
   auto* ff = app.add_option_group("feedforward");
   ff->add_option("--ff-config", f.ff_config, "feedforward config")->capture_default_str();
   ff->add_option("--ff-mode", f.ff_mode, "override the config's mode")
@@ -193,9 +183,8 @@ int main(int argc, char** argv) {
   dt->add_option("--dt-setpoint-channel", f.dt_setpoint_channel,
                  "channel of the final wheel set-points")
       ->capture_default_str();
-  dt->add_option("--dt-setpoint-sync-wait-s", f.dt_setpoint_sync_wait_s,
-                 "override the config's setpoint_sync_wait_s (lockstep)")
-      ->check(CLI::Range(0.0, 10.0));
+  occ::AddSyncWaitFlag(*dt, "--dt-setpoint-sync-wait-s", "setpoint_sync_wait_s",
+                       &f.dt_setpoint_sync_wait_s);
   CLI11_PARSE(app, argc, argv);
 
   lcm::LCM lcm(occ::ResolveLcmUrl(f.lcm_url));

@@ -9,6 +9,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "common/robot_config.h"
 #include "drivetrain/drivetrain_node.h"
 
@@ -64,15 +65,9 @@ int main(int argc, char** argv) {
   app.add_option("--setpoint-channel", flags.setpoint_channel,
                  "channel of the final wheel set-points (OCC_WHEEL_PLAN without ff/fb)")
       ->capture_default_str();
-  app.add_option("--setpoint-sync-wait-s", flags.setpoint_sync_wait_s,
-                 "override the config's setpoint_sync_wait_s (lockstep graphs: the simulator's "
-                 "lockstep timeout)")
-      ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--lcm-queue", flags.lcm_queue,
-                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
-                 "has no back-pressure, raises it: tools/replay.py)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  occ::AddSyncWaitFlag(app, "--setpoint-sync-wait-s", "setpoint_sync_wait_s",
+                       &flags.setpoint_sync_wait_s);
+  occ::AddLcmQueueFlag(app, &flags.lcm_queue);
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "feedback/feedback_config.h"
 #include "feedback/feedback_node.h"
 
@@ -28,11 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--output", output, "set-point output channel");
   app.add_option("--mode", mode_override, "override the config's mode")
       ->check(CLI::IsMember({"default", "thesis"}));
-  app.add_option("--lcm-queue", lcm_queue,
-                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
-                 "has no back-pressure, raises it: tools/replay.py)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  occ::AddLcmQueueFlag(app, &lcm_queue);
   CLI11_PARSE(app, argc, argv);
 
   occ::feedback::Config config;

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "common/robot_config.h"
 #include "feedforward/feedforward_config.h"
 #include "feedforward/feedforward_node.h"
@@ -56,11 +57,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"exact", "thesis-time", "thesis-travel"}));
   app.add_option("--input", flags.input, "plan channel")->capture_default_str();
   app.add_option("--output", flags.output, "set-point channel")->capture_default_str();
-  app.add_option("--lcm-queue", flags.lcm_queue,
-                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
-                 "has no back-pressure, raises it: tools/replay.py)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  occ::AddLcmQueueFlag(app, &flags.lcm_queue);
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

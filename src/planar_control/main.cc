@@ -9,6 +9,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "common/robot_config.h"
 #include "planar_control/planar_node.h"
 
@@ -36,7 +37,11 @@ int Run(const Flags& flags) {
   occ::planar::PlanarNode node(lcm, config, flags.lcm_queue);
   spdlog::info("planar_control: running (w_front {} m, w_rear {} m, teleop timeout {} s)",
                config.w_front_m, config.w_rear_m, config.teleop_timeout_s);
-  return occ::planar::RunPlanarNode(lcm, node);
+  occ::RunOptions options;
+  options.node_name = "planar_control";
+  options.on_wall = [&node](int64_t now_us) { node.OnWall(now_us); };
+  options.deadline_us = [&node] { return node.deadline_us(); };
+  return occ::RunNode(lcm, node.counters(), options);
 }
 
 }  // namespace
@@ -49,15 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--robot", flags.robot, "robot config (geometry)")->capture_default_str();
   app.add_flag("--teleop-sync-from-start", flags.teleop_sync_from_start,
                "wait for the tick-stamped teleop command from the first tick (lockstep graphs)");
-  app.add_option("--teleop-sync-wait-s", flags.teleop_sync_wait_s,
-                 "override the config's teleop_sync_wait_s (lockstep graphs: the simulator's "
-                 "lockstep timeout)")
-      ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--lcm-queue", flags.lcm_queue,
-                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
-                 "has no back-pressure, raises it: tools/replay.py)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  occ::AddSyncWaitFlag(app, "--teleop-sync-wait-s", "teleop_sync_wait_s",
+                       &flags.teleop_sync_wait_s);
+  occ::AddLcmQueueFlag(app, &flags.lcm_queue);
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

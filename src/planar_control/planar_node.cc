@@ -1,6 +1,5 @@
 #include "planar_control/planar_node.h"
 
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -150,30 +149,6 @@ void PlanarNode::LogState(const PlanarOutput& out) {
     spdlog::info("planar_control: {} -> {}", ToString(last_state_), ToString(state));
   }
   last_state_ = state;
-}
-
-int RunPlanarNode(lcm::LCM& lcm, PlanarNode& node) {
-  std::atomic<bool>& stop = InstallStopSignals();
-  constexpr int64_t kHealthPeriodUs = 100000;
-  int64_t next_health_us = MonotonicUs();
-  while (!stop.load()) {
-    const int64_t now = MonotonicUs();
-    node.OnWall(now);
-    if (now >= next_health_us) {
-      const occ::health_t h = ToLcm("planar_control", node.counters(), WallUs());
-      lcm.publish(channel::kHealth, &h);
-      next_health_us = now + kHealthPeriodUs;
-    }
-    int64_t until = next_health_us;
-    if (node.deadline_us() >= 0) until = std::min(until, node.deadline_us());
-    // Round up so that a deadline is not polled for in a busy loop.
-    const int wait_ms = static_cast<int>(std::max<int64_t>(0, (until - now + 999) / 1000));
-    pollfd pfd{lcm.getFileno(), POLLIN, 0};
-    if (poll(&pfd, 1, wait_ms) > 0) {
-      if (lcm.handleTimeout(0) < 0) return 1;
-    }
-  }
-  return 0;
 }
 
 }  // namespace occ::planar

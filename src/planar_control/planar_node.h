@@ -88,8 +88,4 @@ class PlanarNode {
   Throttle stale_log_;
 };
 
-// Runs `node` on `lcm` until SIGINT/SIGTERM: LCM handling, the node's wall-clock deadline,
-// health on OCC_HEALTH at 10 Hz. Returns the exit code.
-int RunPlanarNode(lcm::LCM& lcm, PlanarNode& node);
-
 }  // namespace occ::planar

@@ -1,0 +1,23 @@
+#include "common/node_flags.h"
+
+#include <CLI/CLI.hpp>
+
+namespace occ {
+
+void AddLcmQueueFlag(CLI::App& app, int* capacity) {
+  app.add_option("--lcm-queue", *capacity,
+                 "capacity of each input subscription's queue (1: DESIGN.md §3; a replay, which "
+                 "has no back-pressure, raises it: tools/replay.py)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+}
+
+void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& config_key,
+                     double* value) {
+  app.add_option(flag, *value,
+                 "override the config's " + config_key +
+                     " (lockstep graphs: the simulator's lockstep timeout)")
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+}  // namespace occ

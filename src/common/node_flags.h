@@ -1,0 +1,22 @@
+// Command-line flags that several control nodes share, declared once so that their names,
+// ranges and help texts agree (CLI11).
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace occ {
+
+// --lcm-queue N: the capacity of each input subscription's queue (kControlQueue by default,
+// DESIGN.md §3; a replay, which has no back-pressure, raises it: tools/replay.py).
+void AddLcmQueueFlag(CLI::App& app, int* capacity);
+
+// --<flag> S overriding the config key `config_key` (a wait for the tick's input, in
+// seconds, 0-10); `value` keeps a negative default, meaning "the config's".
+void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& config_key,
+                     double* value);
+
+}  // namespace occ
