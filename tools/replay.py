@@ -15,9 +15,11 @@ order in which a burst reaches them does not change what they compute.
 
 A recording that lost inputs cannot be reproduced: it is refused before anything is
 replayed. lcm-logger drops messages on a busy machine (its one subscription's queue holds
-30 messages, three ticks of a lockstep run); ./occ launch therefore runs a second
-lcm-logger that records only the inputs (inputs.lcmlog beside run.lcmlog), which keeps up
-and is played when present; --inputs names another log.
+30 messages, three ticks of a lockstep run); ./occ launch therefore also records the
+channels a replay plays and compares with occ_record, whose queue holds seconds of them
+(control.lcmlog beside run.lcmlog). That log is played and compared when present, for
+the recorded run and for the replay's own recording; runs recorded before it have
+inputs.lcmlog (the inputs only) or only run.lcmlog. --inputs names another log to play.
 
 Usage: ./occ replay RUN_DIR_OR_LOG [--inputs LOG] [--speed S] [--out DIR]
 Exit: 0 identical, 1 different, 2 bad input, 3 the recording lost inputs (record again).
@@ -99,6 +101,13 @@ def lost_inputs(log, build):
     return lost
 
 
+def recording_of(run_dir, full_log):
+    """The log to compare a run's outputs from: its control.lcmlog (occ_record, which keeps
+    up on a busy machine) when present, else its full recording."""
+    control = run_dir / "control.lcmlog"
+    return control if control.is_file() else full_log
+
+
 def by_seq(log, build):
     """({channel: {seq: message}} for the output channels, the first message per seq;
     {node: its last health_t})."""
@@ -128,8 +137,8 @@ def compare(original, replayed):
     """Returns (ticks compared, ticks not in the replay's recording, first difference).
 
     Every message of every output channel of a tick is compared field by field. A tick
-    whose messages are not all in the replay's recording is counted apart: lcm-logger
-    on a busy machine drops bursts of messages (the nodes did not: the original run's
+    whose messages are not all in the replay's recording is counted apart: a recorder
+    on a busy machine can drop bursts of messages (the nodes did not: the original run's
     simulator saw every command), and a missing message says nothing about values."""
     compared, missing = 0, 0
     for seq in sorted(original["OCC_MOTOR_CMD"]):
@@ -168,17 +177,19 @@ def main():
     if not nodes:
         print(f"occ replay: {info_file} lists no control nodes", file=sys.stderr)
         return 2
-    # ./occ launch records the inputs apart as well (inputs.lcmlog): that log keeps up where
-    # the full one drops messages on a busy machine.
-    recorded_apart = run_dir / "inputs.lcmlog"
-    inputs = Path(args.inputs) if args.inputs else (recorded_apart if recorded_apart.is_file() else log)
+    # ./occ launch records the replay's channels apart as well (control.lcmlog; before it,
+    # the inputs only: inputs.lcmlog): that log keeps up where the full one drops messages
+    # on a busy machine.
+    control = recording_of(run_dir, log)
+    apart = [f for f in (run_dir / "control.lcmlog", run_dir / "inputs.lcmlog") if f.is_file()]
+    inputs = Path(args.inputs) if args.inputs else (apart[0] if apart else log)
     if not inputs.is_file():
         print(f"occ replay: no input log {inputs}", file=sys.stderr)
         return 2
     lost = lost_inputs(inputs, args.build)
     if lost:
-        print(f"occ replay: {inputs} lost inputs, so the run cannot be reproduced (lcm-logger "
-              f"drops messages on a busy machine: record again, the inputs apart):\n  "
+        print(f"occ replay: {inputs} lost inputs, so the run cannot be reproduced (a recorder "
+              f"drops messages on a busy machine: record again):\n  "
               + "\n  ".join(lost), file=sys.stderr)
         return 3
     out = Path(args.out) if args.out else run_dir / "replay"
@@ -192,8 +203,8 @@ def main():
     if rc != 0:
         print(f"occ replay: the replay graph failed (exit {rc}); logs in {out}", file=sys.stderr)
         return 1
-    original, _ = by_seq(log, args.build)
-    replayed, nodes_health = by_seq(out / "run.lcmlog", args.build)
+    original, _ = by_seq(control, args.build)
+    replayed, nodes_health = by_seq(recording_of(out, out / "run.lcmlog"), args.build)
     compared, missing, first = compare(original, replayed)
     print("[replay] the replayed nodes: " + "; ".join(
         f"{n} dropped {h.dropped} stale {h.stale} rejected {h.rejected}"

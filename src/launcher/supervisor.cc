@@ -141,8 +141,11 @@ void Supervisor::WriteRunInfo() const {
 }
 
 namespace {
-// The channels ./occ replay plays into the control nodes (tools/replay.py INPUTS).
-constexpr const char* kReplayInputs = "^(OCC_MOTOR_STATE|OCC_TELEOP|OCC_OBSTACLE)$";
+// The channels ./occ replay plays into the control nodes and compares (tools/replay.py
+// INPUTS, OUTPUTS), and the nodes' health.
+constexpr const char* kControlChannels =
+    "^(OCC_MOTOR_STATE|OCC_TELEOP|OCC_OBSTACLE|OCC_WHEEL_STATE|OCC_WHEEL_PLAN|OCC_WHEEL_FF|"
+    "OCC_WHEEL_FB|OCC_MOTOR_CMD|OCC_FF_STATUS|OCC_FB_STATUS|OCC_HEALTH)$";
 }  // namespace
 
 void Supervisor::StartRecorder() {
@@ -158,15 +161,15 @@ void Supervisor::StartRecorder() {
                                options_.run_dir + "/lcm-logger.log", options_.lcm_url);
   Event(recorder_pids_[0] > 0 ? "recording every channel to " + log : "cannot start lcm-logger");
   // lcm-logger's one subscription queues 30 messages, a few ticks of a lockstep run: on a
-  // busy machine the full recording loses messages. The inputs that ./occ replay plays
-  // (tools/replay.py) go to a log of their own as well, which keeps up.
-  const std::string inputs = options_.run_dir + "/inputs.lcmlog";
-  recorder_pids_[1] =
-      ForkExec({options_.logger, "-q", "-f", "--channel=" + std::string(kReplayInputs),
-                "--lcm-url=" + url, inputs},
-               options_.run_dir + "/lcm-logger-inputs.log", options_.lcm_url);
-  Event(recorder_pids_[1] > 0 ? "recording the replay's inputs to " + inputs
-                              : "cannot start the inputs' lcm-logger");
+  // busy machine the full recording loses messages. The channels that ./occ replay plays
+  // and compares go to a log of their own as well, written by occ_record, whose queue
+  // holds seconds of them (src/tools/record_main.cc).
+  const std::string control = options_.run_dir + "/control.lcmlog";
+  recorder_pids_[1] = ForkExec({options_.bin_dir + "/occ_record", "--lcm-url=" + url,
+                                "--channel=" + std::string(kControlChannels), control},
+                               options_.run_dir + "/occ_record.log", options_.lcm_url);
+  Event(recorder_pids_[1] > 0 ? "recording the replay's channels to " + control
+                              : "cannot start occ_record");
 }
 
 bool Supervisor::Spawn(NodeRuntime* n) {
@@ -257,12 +260,14 @@ void Supervisor::Reap() {
   pid_t pid;
   while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
     bool recorder = false;
-    for (pid_t& r : recorder_pids_) {
-      if (pid != r) continue;
-      r = -1;
+    for (size_t i = 0; i < recorder_pids_.size(); ++i) {
+      if (pid != recorder_pids_[i]) continue;
+      recorder_pids_[i] = -1;
       recorder = true;
-      if (!stopping_)
-        Event("lcm-logger exited with status " + std::to_string(DecodeStatus(status)));
+      if (!stopping_) {
+        Event(std::string(i == 0 ? "lcm-logger" : "occ_record") + " exited with status " +
+              std::to_string(DecodeStatus(status)));
+      }
     }
     if (recorder) continue;
     for (auto& n : nodes_) {
@@ -301,7 +306,7 @@ bool Supervisor::StopStep() {
   bool recording = false;
   for (pid_t pid : recorder_pids_) {
     if (pid <= 0) continue;
-    kill(-pid, SIGINT);  // lcm-logger flushes and closes the log on SIGINT
+    kill(-pid, SIGINT);  // lcm-logger and occ_record flush and close their logs on SIGINT
     recording = true;
   }
   return !recording;
