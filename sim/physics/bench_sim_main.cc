@@ -5,13 +5,53 @@
 //   --> real-time multiple, per-edge peak / fight / common-mode torque, slip (stdout)
 //   --> optional CSV of the per-tick samples
 #include <CLI/CLI.hpp>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 
 #include "sim/physics/run.h"
+
+namespace {
+
+using Samples = std::vector<occ::sim::MeasureSample>;
+
+// The §8 fight of every partial sum of the rebuilt torque over the edge window of the
+// reported torque, then the reported fight.
+void PrintDecomposition(const std::array<Samples, occ::sim::kNumTorqueTerms>& terms,
+                        const occ::sim::EdgeFeature& feature, const occ::sim::EdgeMeasures& edge) {
+  std::printf("  rebuilt from ground truth, fight (common-mode) of each partial sum:");
+  for (int term = 0; term < occ::sim::kNumTorqueTerms; ++term) {
+    // Window and baseline follow from the wheel-centre travel, the same in every series:
+    // every partial sum is measured over the reported torque's window.
+    const auto m = occ::sim::MeasureEdge(terms[term], feature);
+    std::printf("%s %s %.3f (%.3f)", term == 0 ? "" : " ->", occ::sim::TorqueTermName(term),
+                m->fight_nm, m->common_nm);
+  }
+  std::printf(" N m; reported %.3f (%.3f) N m\n", edge.fight_nm, edge.common_nm);
+}
+
+// Reported minus the full rebuild, tick by tick over the run, per motor and worst.
+void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
+  double sum2 = 0.0, worst = 0.0;
+  size_t n = 0;
+  for (size_t k = 0; k < reported.size(); ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const double d = reported[k].wheel_torque_nm[i] - rebuilt[k].wheel_torque_nm[i];
+      sum2 += d * d;
+      worst = std::max(worst, std::abs(d));
+      ++n;
+    }
+  }
+  std::printf(
+      "reported - rebuilt wheel torque over %zu ticks x 4 motors: rms %.4f N m, max %.4f N m\n",
+      reported.size(), std::sqrt(sum2 / std::max<size_t>(n, 1)), worst);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulator benchmark and open-loop run (DESIGN.md §7, §8)"};
@@ -33,6 +73,12 @@ int main(int argc, char** argv) {
                  "(q_m followed in position, equal wind-up)")
       ->check(CLI::IsMember({"equal", "exact", "exact-position"}));
   app.add_option("--csv", csv, "write per-tick samples here");
+  bool decompose = false, no_noise = false;
+  app.add_flag("--decompose", decompose,
+               "per edge, the fight of the reported torque rebuilt from ground truth term by "
+               "term: spring torque, gear efficiency by power direction, nominal k_t and eta, "
+               "motor friction, rotor acceleration (sim/README.md, Validation 4)");
+  app.add_flag("--no-current-noise", no_noise, "report the currents without sensor noise");
   CLI11_PARSE(app, argc, argv);
   try {
     const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
@@ -42,6 +88,7 @@ int main(int argc, char** argv) {
     o.max_substep_s = substep_s;
     o.integrator_order = order;
     o.seed = seed;
+    o.sensor_noise = !no_noise;
     {
       // Physics alone: Step() with equal targets, nothing recorded.
       occ::sim::Simulator bench(robot, track, o);
@@ -77,6 +124,9 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < springs.size(); ++k) {
       springs[k].wheel_torque_nm = run.truths[k].spring_torque_nm;
     }
+    const auto terms =
+        decompose ? occ::sim::DecomposeReportedTorque(sim, run)
+                  : std::array<std::vector<occ::sim::MeasureSample>, occ::sim::kNumTorqueTerms>{};
     for (size_t e = 0; e < edges.size(); ++e) {
       const auto m = occ::sim::MeasureEdge(run.samples, {edges[e].begin_s_m, edges[e].end_s_m});
       if (!m) {
@@ -92,7 +142,9 @@ int main(int argc, char** argv) {
       const auto s = occ::sim::MeasureEdge(springs, {edges[e].begin_s_m, edges[e].end_s_m});
       std::printf("  spring torques: edge peak %.3f N m, fight %.3f N m, common-mode %.3f N m\n",
                   s->edge_peak_nm, s->fight_nm, s->common_nm);
+      if (decompose) PrintDecomposition(terms, {edges[e].begin_s_m, edges[e].end_s_m}, *m);
     }
+    if (decompose) PrintRebuildError(terms.back(), run.samples);
     double max_spring = 0, max_slip = 0;
     for (const auto& t : run.truths) {
       for (int i = 0; i < 4; ++i) {
@@ -112,14 +164,21 @@ int main(int argc, char** argv) {
     if (!csv.empty()) {
       std::ofstream f(csv);
       f << "time_s,s_front_m,s_rear_m,tau_fl,tau_fr,tau_rr,tau_rl,spring_fl,spring_fr,spring_rr,"
-           "spring_rl,normal_fl,normal_rr\n";
+           "spring_rl,normal_fl,normal_rr";
+      // With --decompose, the full rebuild from ground truth beside the reported torque.
+      if (decompose) f << ",rebuilt_fl,rebuilt_fr,rebuilt_rr,rebuilt_rl";
+      f << '\n';
       for (size_t k = 0; k < run.samples.size(); ++k) {
         const auto& s = run.samples[k];
         const auto& t = run.truths[k];
         f << s.time_s << ',' << s.s_lead_m << ',' << s.s_trail_m;
         for (double x : s.wheel_torque_nm) f << ',' << x;
         for (double x : t.spring_torque_nm) f << ',' << x;
-        f << ',' << t.normal_force_n[0] << ',' << t.normal_force_n[2] << '\n';
+        f << ',' << t.normal_force_n[0] << ',' << t.normal_force_n[2];
+        if (decompose) {
+          for (double x : terms.back()[k].wheel_torque_nm) f << ',' << x;
+        }
+        f << '\n';
       }
     }
   } catch (const std::exception& e) {

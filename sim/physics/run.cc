@@ -1,5 +1,6 @@
 #include "sim/physics/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -151,3 +152,106 @@ RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_tim
 }
 
 }  // namespace occ::sim
+
+// ---- The reported wheel torque rebuilt from ground truth, term by term -----------------
+
+namespace occ::sim {
+namespace {
+
+// The simulator's smooth sign x / (|x| + s) (simulator.cc: Coulomb friction and the
+// gear's power-direction blend).
+double SmoothSign(double x, double scale) { return x / (std::abs(x) + scale); }
+
+// Motor speed and acceleration at tick k from central differences of the true motor
+// angle (forward sign, relative to the body, d alpha/dt = omega exactly), one-sided at
+// the run's ends.
+struct RotorMotion {
+  double omega_rad_s, accel_rad_s2;
+};
+RotorMotion RotorMotionAt(const std::vector<Truth>& t, size_t k, int motor) {
+  const size_t c = std::clamp<size_t>(k, 1, t.size() - 2);
+  const double a0 = t[c - 1].motor_angle_rad[motor], a1 = t[c].motor_angle_rad[motor],
+               a2 = t[c + 1].motor_angle_rad[motor];
+  const double h0 = t[c].time_s - t[c - 1].time_s, h1 = t[c + 1].time_s - t[c].time_s;
+  const double w0 = (a1 - a0) / h0, w1 = (a2 - a1) / h1;
+  const double accel = 2.0 * (w1 - w0) / (h0 + h1);
+  // The speed at tick k itself (k differs from c only at the ends).
+  const double at = t[k].time_s - t[c].time_s;
+  return {(a2 - a0) / (h0 + h1) + accel * at, accel};
+}
+
+}  // namespace
+
+const char* TorqueTermName(int term) {
+  switch (term) {
+    case kSpringTerm:
+      return "spring";
+    case kEfficiencyDirection:
+      return "efficiency direction";
+    case kNominalReading:
+      return "nominal k_t, eta";
+    case kMotorFriction:
+      return "+ motor friction";
+    case kRotorAcceleration:
+      return "+ rotor acceleration";
+    default:
+      return "?";
+  }
+}
+
+// Derivation (simulator.cc, Derivative()). Motor i, forward sign, with its drawn
+// parameters (k_t,i, eta_i, b_i, tau_c,i, J_i), speed omega and spring torque tau_s:
+//   J_i omega' = k_t,i I - f_i(omega) - (tau_s / N) eps_i(P),
+//   f_i(omega) = b_i omega + tau_c,i omega / (|omega| + omega_s),
+//   eps_i(P)   = (1/eta_i + eta_i)/2 + (1/eta_i - eta_i)/2 * P / (|P| + P_s),  P = tau_s omega / N,
+// i.e. the motor carries tau_s / (N eta_i) while it drives the wheel (P > 0) and
+// tau_s eta_i / N while it is back-driven, blended over P_s (gear_efficiency_smoothing_w).
+// The massless wheel adds no inertia, and the current's fast transient is part of I, so
+// this is the whole torque balance. The drivetrain reads tau = I k_t N eta with the
+// nominal k_t and eta (WheelTorqueFromCurrent, DESIGN.md §8); solving for I:
+//   tau = g_i [eps_i tau_s + N f_i(omega) + N J_i omega'],   g_i = eta k_t / k_t,i.
+// The partial sums, in order:
+//   spring                tau_s
+//   efficiency direction  eta_i eps_i tau_s  (= tau_s driving, eta_i^2 tau_s back-driven)
+//   nominal k_t, eta      g_i eps_i tau_s    (the reading's constants, not the motor's)
+//   + motor friction      + g_i N f_i(omega)
+//   + rotor acceleration  + g_i N J_i omega'  (= tau without the current noise)
+// omega and omega' come from the true motor angles tick by tick, never from the current.
+// What the rebuild cannot follow: the current noise, and the part of omega' that changes
+// within a tick (the drives' PI updates at controller.rate_hz, four times per 500 Hz tick,
+// step the voltage and with it the current and the rotor acceleration).
+std::array<std::vector<MeasureSample>, kNumTorqueTerms> DecomposeReportedTorque(
+    const Simulator& sim, const RunResult& run) {
+  std::array<std::vector<MeasureSample>, kNumTorqueTerms> out;
+  const std::vector<Truth>& t = run.truths;
+  if (t.size() < 3 || t.size() != run.samples.size()) return out;
+  const RobotConfig& robot = sim.robot();
+  const double n = robot.gear_ratio;
+  for (auto& terms : out) terms = run.samples;
+  for (size_t k = 0; k < t.size(); ++k) {
+    for (int i = 0; i < kNumWheels; ++i) {
+      const MotorInstance& m = sim.motors()[i];
+      const RotorMotion rotor = RotorMotionAt(t, k, i);
+      const double tau_s = t[k].spring_torque_nm[i];
+      const double power_w = tau_s * rotor.omega_rad_s / n;
+      const double eps = 0.5 * (1.0 / m.gear_efficiency + m.gear_efficiency) +
+                         0.5 * (1.0 / m.gear_efficiency - m.gear_efficiency) *
+                             SmoothSign(power_w, robot.gear_efficiency_smoothing_w);
+      const double g =
+          robot.gear_efficiency * robot.motor.torque_constant_nm_a / m.torque_constant_nm_a;
+      const double friction =
+          m.viscous_nm_s_rad * rotor.omega_rad_s +
+          m.coulomb_nm * SmoothSign(rotor.omega_rad_s, robot.motor.coulomb_smoothing_rad_s);
+      const double sums[kNumTorqueTerms] = {
+          tau_s, m.gear_efficiency * eps * tau_s, g * eps * tau_s, g * (eps * tau_s + n * friction),
+          g * (eps * tau_s + n * friction + n * m.rotor_inertia_kg_m2 * rotor.accel_rad_s2)};
+      for (int term = 0; term < kNumTorqueTerms; ++term) {
+        out[term][k].wheel_torque_nm[i] = sums[term];
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace occ::sim
+// ---- end of the torque decomposition ---------------------------------------------------

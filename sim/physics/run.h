@@ -74,3 +74,35 @@ RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_tim
                    bool keep_truth = false);
 
 }  // namespace occ::sim
+
+// ---- The reported wheel torque rebuilt from ground truth, term by term -----------------
+// (sim/README.md "Validation 4"; occ_bench_sim --decompose)
+
+namespace occ::sim {
+
+// The terms between a drivetrain's spring torque and its current-based reading, in the
+// order they are added.
+enum TorqueTerm : int {
+  kSpringTerm = 0,       // tau_s, the ground truth (Truth::spring_torque_nm)
+  kEfficiencyDirection,  // the gear's efficiency by power-flow direction
+  kNominalReading,       // read with the nominal k_t and eta instead of the motor's own
+  kMotorFriction,        // + the motor's viscous and Coulomb friction
+  kRotorAcceleration,    // + the rotor's acceleration torque: the full rebuild
+  kNumTorqueTerms
+};
+
+// Short name of a term ("spring", "efficiency", ...).
+const char* TorqueTermName(int term);
+
+// Per tick of a run kept with its truth (RunTrack(..., keep_truth = true)), the partial
+// sums up to each TorqueTerm as §8 measure samples (time and wheel-centre travel copied
+// from run.samples), so that MeasureEdge gives the fight of every partial sum. The last
+// (kRotorAcceleration) is the wheel torque the drive would report without current noise,
+// rebuilt from the motion and the spring torques alone, never from the current:
+// run.samples minus it is the current noise plus what the tick cannot resolve (see
+// run.cc). `sim` is the simulator the run was made with (its motors' drawn parameters).
+std::array<std::vector<MeasureSample>, kNumTorqueTerms> DecomposeReportedTorque(
+    const Simulator& sim, const RunResult& run);
+
+}  // namespace occ::sim
+// ---- end of the torque decomposition ---------------------------------------------------
