@@ -2,7 +2,8 @@
 # The composed stages (config/graphs/sim_composed.yaml, one occ_composed process) give the
 # motor commands of the separate nodes (config/graphs/sim.yaml), tick by tick: both graphs
 # run in lockstep on the same track, seed and duration, each in its own private network
-# namespace (occ_launch), and their recorded OCC_MOTOR_CMD are compared by seq.
+# namespace (occ_launch), and their recorded OCC_MOTOR_CMD are compared by seq (from the
+# launcher's control.lcmlog, whose recorder keeps up under load: src/tools/record_main.cc).
 # Usage: test/compose/composed_equals_separate_test.sh BUILD_DIR [DURATION_S]
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -21,5 +22,5 @@ for graph in sim sim_composed; do
     exit 1
   fi
 done
-.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/sim/run.lcmlog" \
-  "$tmp/sim_composed/run.lcmlog"
+.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/sim/control.lcmlog" \
+  "$tmp/sim_composed/control.lcmlog"

@@ -69,8 +69,10 @@ for name, f in (("two hosts", sys.argv[1]), ("one host", sys.argv[2])):
     print(f"{name:9s}: {d['ticks']} ticks recorded, distance {1e3 * d['distance_m']:.4f} mm, "
           + ", ".join(f"{k} {e.get(k, float('nan')):.6f}" for k in keys))
 PY
-# The check: the motor commands are the same on every tick both recordings hold.
-.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/robot/run.lcmlog" "$tmp/single/run.lcmlog"
+# The check: the motor commands are the same on every tick both recordings hold (the
+# launcher's control.lcmlog, whose recorder keeps up under load: src/tools/record_main.cc).
+.venv/bin/python test/compare_motor_cmds.py "$build" "$tmp/robot/control.lcmlog" \
+  "$tmp/single/control.lcmlog"
 rc=$?
 if [ $rc -ne 0 ]; then
   # Lockstep is deterministic only while no wall-clock deadline expires: say which did.
