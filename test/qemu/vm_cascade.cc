@@ -41,6 +41,17 @@ struct StateSample {
   bool AllUsable() const {
     return std::all_of(status.begin(), status.end(), [](int32_t s) { return ms::Usable(s); });
   }
+  // The drives' state, from their statuswords and heartbeats: Operation Enabled, no fault,
+  // no heartbeat loss. A tick whose process data did not arrive (kNoData) keeps the state.
+  bool AllEnabled() const {
+    return std::all_of(status.begin(), status.end(), [](int32_t s) {
+      return (s & ms::kOperationEnabled) && !(s & (ms::kFault | ms::kHeartbeatLost));
+    });
+  }
+  bool AnyNoData() const {
+    return std::any_of(status.begin(), status.end(),
+                       [](int32_t s) { return (s & ms::kNoData) != 0; });
+  }
   bool AnyStale() const {
     return std::any_of(status.begin(), status.end(),
                        [](int32_t s) { return (s & ms::kCommandStale) != 0; });
@@ -488,7 +499,8 @@ int RunCascade(const CascadeOptions& o) {
 
   // 3. Judged on the recorded ticks from the start signal on.
   const std::vector<Band> bands = Bands(st, r.cmds(), window_ticks);
-  int not_usable = 0, stale = 0, unjudged = 0, settled = 0, changing = 0;
+  int not_usable = 0, not_enabled = 0, no_data = 0, stale = 0, unjudged = 0, settled = 0,
+      changing = 0;
   int32_t not_usable_bits = 0;  // what the drives reported while not usable
   double worst_settled = 0.0, worst_changing = 0.0;
   int64_t max_interval_us = 0, lost = 0;  // lost: ticks the observer did not receive
@@ -506,6 +518,8 @@ int RunCascade(const CascadeOptions& o) {
       ++not_usable;
       for (int32_t b : st[k].status) not_usable_bits |= ms::Usable(b) ? 0 : b;
     }
+    if (!st[k].AllEnabled()) ++not_enabled;
+    if (st[k].AnyNoData()) ++no_data;
     if (st[k].AnyStale()) ++stale;
     if (k > mission_from && st[k].seq == st[k - 1].seq + 1)
       max_interval_us = std::max(max_interval_us, st[k].utime - st[k - 1].utime);
@@ -523,13 +537,22 @@ int RunCascade(const CascadeOptions& o) {
     }
   }
   const size_t judged_ticks = st.size() - mission_from;
-  // Timing-dependent: a drive starved of the CPU misses its TPDO (kNoData) or heartbeat.
-  rep.Timing("cascade.stays_enabled", not_usable == 0,
-             Fmt("all four usable (Operation Enabled, no fault) on %.0f of %.0f ticks from the "
-                 "mission start to the end",
-                 judged_ticks - not_usable, judged_ticks) +
-                 (not_usable > 0 ? Hex(" (status bits while not: 0x%03x)", not_usable_bits)
+  // Timing-dependent: a drive starved of the CPU misses its heartbeat (its state is lost) or
+  // only this tick's TPDOs (kNoData: the bridge reports the tick's data missing, the drive
+  // stays enabled, the drivetrain marks that wheel state invalid). The state must hold on
+  // every tick; missing process data is allowed on at most 1 % of the ticks, the allowance
+  // the recorder-based checks have, since a TCG VM on a loaded host delays the emulator.
+  rep.Timing("cascade.stays_enabled", not_enabled == 0,
+             Fmt("all four Operation Enabled without fault or heartbeat loss on %.0f of %.0f "
+                 "ticks from the mission start to the end",
+                 judged_ticks - not_enabled, judged_ticks) +
+                 (not_usable > 0 ? Hex(" (status bits while not usable: 0x%03x)", not_usable_bits)
                                  : std::string()));
+  const double no_data_allowed = 0.01 * judged_ticks;
+  rep.Timing("cascade.process_data", no_data <= no_data_allowed,
+             Fmt("the four drives' process data arrived on %.0f of %.0f ticks (%.0f ticks "
+                 "reported without, allowed %.1f)",
+                 judged_ticks - no_data, judged_ticks, no_data, no_data_allowed));
 
   const Speeds e_fwd = motor(v_fwd), e_bwd = motor(v_bwd);
   // Straight driving: on every tick with a settled non-zero command, the four commands and
