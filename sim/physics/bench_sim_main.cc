@@ -34,11 +34,14 @@ void PrintDecomposition(const std::array<Samples, occ::sim::kNumTorqueTerms>& te
   std::printf(" N m; reported %.3f (%.3f) N m\n", edge.fight_nm, edge.common_nm);
 }
 
-// Reported minus the full rebuild, tick by tick over the run, per motor and worst.
+// Reported minus the full rebuild, tick by tick over the run after the start-up (the
+// drives bring the rotors from rest within a few ms, faster than a tick resolves).
 void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
+  constexpr double kStartUp_s = 0.1;
   double sum2 = 0.0, worst = 0.0;
   size_t n = 0;
   for (size_t k = 0; k < reported.size(); ++k) {
+    if (reported[k].time_s < kStartUp_s) continue;
     for (int i = 0; i < 4; ++i) {
       const double d = reported[k].wheel_torque_nm[i] - rebuilt[k].wheel_torque_nm[i];
       sum2 += d * d;
@@ -47,8 +50,8 @@ void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
     }
   }
   std::printf(
-      "reported - rebuilt wheel torque over %zu ticks x 4 motors: rms %.4f N m, max %.4f N m\n",
-      reported.size(), std::sqrt(sum2 / std::max<size_t>(n, 1)), worst);
+      "reported - rebuilt wheel torque after %.1f s, %zu readings: rms %.4f N m, max %.4f N m\n",
+      kStartUp_s, n, std::sqrt(sum2 / double(std::max<size_t>(n, 1))), worst);
 }
 
 }  // namespace

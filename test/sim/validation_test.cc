@@ -3,6 +3,7 @@
 // crossing at the 4 N m rating.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -171,6 +172,136 @@ TEST(Validation, MotorRatioFollowedInPositionRemovesTheSpringFightAtEveryEdge) {
     }
   }
 }
+
+// ---- The reported wheel torque rebuilt from ground truth (sim/README.md "Validation 4") --
+
+// A run on the reference track with its truth and the term-by-term rebuild of every
+// tick's reported torque (DecomposeReportedTorque), at the validation runs' 500 Hz tick.
+struct DecomposedRun {
+  RunResult run;
+  std::array<std::vector<MeasureSample>, kNumTorqueTerms> terms;
+  std::vector<EdgeSpan> edges;
+  double current_noise_nm = 0.0;  // one sigma of a reported wheel torque's noise
+  double count_step_nm = 0.0;     // the drive's current step per encoder count (below)
+};
+
+DecomposedRun RunDecomposed(const std::string& track, Drive drive, bool sensor_noise) {
+  const RobotConfig robot = ShippedRobot();
+  SimOptions o;
+  o.sensor_noise = sensor_noise;
+  Simulator sim(robot, LoadTrack("sim/tracks/" + track + ".yaml"), o);
+  DecomposedRun out;
+  out.run = RunTrack(&sim, drive, sim.track().drive_speed_m_s, 300.0, /*keep_truth=*/true);
+  out.terms = DecomposeReportedTorque(sim, out.run);
+  out.edges = CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
+  const double reading =
+      robot.motor.torque_constant_nm_a * robot.gear_ratio * robot.gear_efficiency;
+  out.current_noise_nm = robot.current_noise_a * reading;
+  // What a 500 Hz tick cannot resolve: between two readings the drive's PI runs four
+  // times, and one encoder count more or less in a controller period moves its filtered
+  // speed estimate by (2 pi / counts) / T_c * (1 - exp(-T_c / tau_f)), the voltage by kp
+  // times that and the current by that over R: a current step the rotor takes up as
+  // acceleration within the tick, invisible to central differences over ticks.
+  const DriveControllerParams& c = robot.controller;
+  const double period_s = 1.0 / c.rate_hz;
+  const double count_rad_s = 2.0 * M_PI / robot.encoder_counts_per_rev / period_s;
+  const double filtered = count_rad_s * (1.0 - std::exp(-period_s / c.speed_filter_s));
+  out.count_step_nm = c.kp_v_s_rad * filtered / robot.motor.resistance_ohm * reading;
+  return out;
+}
+
+struct Residual {
+  double rms_nm = 0.0, within_step = 0.0;  // fraction of readings within count_step_nm
+  std::array<double, kNumWheels> mean_nm{};
+};
+
+// Reported minus rebuilt over every tick after the start-up (the drives bring the rotors
+// from rest within a few ms, faster than the tick).
+Residual ResidualOf(const DecomposedRun& r) {
+  Residual out;
+  const std::vector<MeasureSample>& full = r.terms[kRotorAcceleration];
+  double sum2 = 0.0;
+  size_t n = 0, within = 0, ticks = 0;
+  for (size_t k = 0; k < full.size(); ++k) {
+    if (full[k].time_s < 0.1) continue;
+    ++ticks;
+    for (int i = 0; i < kNumWheels; ++i) {
+      const double d = r.run.samples[k].wheel_torque_nm[i] - full[k].wheel_torque_nm[i];
+      sum2 += d * d;
+      out.mean_nm[i] += d;
+      within += std::abs(d) <= r.count_step_nm ? 1 : 0;
+      ++n;
+    }
+  }
+  for (double& m : out.mean_nm) m /= double(ticks);
+  out.rms_nm = std::sqrt(sum2 / double(n));
+  out.within_step = double(within) / double(n);
+  return out;
+}
+
+// An independent check of the simulator's torque reporting: the current-based wheel
+// torque (DESIGN.md §8) rebuilt from the spring torques, the true motor motion and the
+// motor equation, never from the current. Without current noise the two differ only by
+// what the tick cannot resolve: no bias per motor (a missing or wrong term, e.g. the
+// viscous friction's ~0.015 N m, would show), an rms within half the drive's
+// per-encoder-count current step and at least 99.9 % of the readings within one step
+// (the rest: power-direction switches, where the gear's blend is sharper than a tick).
+// With the noise, the residual's rms is that of the noise and the tick's part combined.
+TEST(Validation, RebuiltWheelTorqueMatchesTheReportedTorqueTickByTick) {
+  for (Drive d : {Drive::kEqual, Drive::kExactRatio, Drive::kExactPosition}) {
+    const DecomposedRun clean = RunDecomposed("reference", d, /*sensor_noise=*/false);
+    const DecomposedRun noisy = RunDecomposed("reference", d, /*sensor_noise=*/true);
+    const Residual rc = ResidualOf(clean), rn = ResidualOf(noisy);
+    std::printf(
+        "[rebuild] reference, drive %d: reported - rebuilt rms %.4f N m without current noise "
+        "(%.2f %% within the %.4f N m count step), %.4f N m with it (noise %.4f N m); mean "
+        "per motor %.4f %.4f %.4f %.4f N m\n",
+        static_cast<int>(d), rc.rms_nm, 100 * rc.within_step, clean.count_step_nm, rn.rms_nm,
+        clean.current_noise_nm, rc.mean_nm[0], rc.mean_nm[1], rc.mean_nm[2], rc.mean_nm[3]);
+    for (int i = 0; i < kNumWheels; ++i) EXPECT_LT(std::abs(rc.mean_nm[i]), 0.002) << i;
+    EXPECT_LT(rc.rms_nm, 0.5 * clean.count_step_nm);
+    EXPECT_GE(rc.within_step, 0.999);
+    const double combined = std::hypot(rc.rms_nm, clean.current_noise_nm);
+    EXPECT_NEAR(rn.rms_nm, combined, 0.05 * combined);
+  }
+}
+
+// The fight of each partial sum at the reference apex (the README's decomposition):
+// followed in position the springs hardly fight (<= 10 % of the uncontrolled run's spring
+// fight), and each term of the current-based reading adds to the reported fight: the
+// back-driven gear's eta^2, the motor friction, the rotor acceleration. Followed in speed
+// the springs do fight, and the eta^2 reading hides part of it. In both, the full rebuild
+// gives the reported fight within one encoder-count current step.
+TEST(Validation, ApexFightOfTheReportedTorqueIsTheSpringFightPlusTheReadingsTerms) {
+  const DecomposedRun u = RunDecomposed("reference", Drive::kEqual, true);
+  const DecomposedRun s = RunDecomposed("reference", Drive::kExactRatio, true);
+  const DecomposedRun p = RunDecomposed("reference", Drive::kExactPosition, true);
+  const EdgeFeature apex{u.edges[1].begin_s_m, u.edges[1].end_s_m};
+  auto fights = [&](const DecomposedRun& r) {
+    std::array<double, kNumTorqueTerms + 1> f{};
+    for (int t = 0; t < kNumTorqueTerms; ++t) f[t] = MeasureEdge(r.terms[t], apex)->fight_nm;
+    f[kNumTorqueTerms] = MeasureEdge(r.run.samples, apex)->fight_nm;
+    return f;
+  };
+  const auto fu = fights(u), fs = fights(s), fp = fights(p);
+  for (const auto& [name, f] : {std::pair{"equal", fu}, {"exact", fs}, {"exact-position", fp}}) {
+    std::printf("[rebuild] reference apex, %s: fight", name);
+    for (int t = 0; t < kNumTorqueTerms; ++t) std::printf(" %s %.3f", TorqueTermName(t), f[t]);
+    std::printf(", reported %.3f N m\n", f[kNumTorqueTerms]);
+  }
+  EXPECT_LE(fp[kSpringTerm], 0.10 * fu[kSpringTerm]);
+  EXPECT_GT(fs[kSpringTerm], fp[kSpringTerm]);
+  EXPECT_GT(fp[kEfficiencyDirection], fp[kSpringTerm]);
+  EXPECT_GT(fp[kMotorFriction], fp[kNominalReading]);
+  EXPECT_GT(fp[kRotorAcceleration], fp[kMotorFriction]);
+  EXPECT_LT(fs[kEfficiencyDirection], fs[kSpringTerm]);
+  EXPECT_GT(fs[kRotorAcceleration], fs[kEfficiencyDirection]);
+  for (const auto& f : {fu, fs, fp}) {
+    EXPECT_NEAR(f[kRotorAcceleration], f[kNumTorqueTerms], p.count_step_nm);
+  }
+}
+
+// ---- end of the rebuild tests ---------------------------------------------------------
 
 TEST(Validation, EnabledDrivesReportUsableStatusEvenAtTheCurrentLimit) {
   const RobotConfig robot = ShippedRobot();
