@@ -34,6 +34,55 @@ void PrintDecomposition(const std::array<Samples, occ::sim::kNumTorqueTerms>& te
   std::printf(" N m; reported %.3f (%.3f) N m\n", edge.fight_nm, edge.common_nm);
 }
 
+// Front minus rear of a per-motor quantity, pair means: (FL + FR)/2 - (RR + RL)/2.
+double FrontMinusRear(const std::array<double, 4>& x) {
+  return 0.5 * (x[0] + x[1]) - 0.5 * (x[2] + x[3]);
+}
+
+// Each motor's deviation from the geometry since the run's start, motor side:
+//   x_i = motor travel - N (wheel-centre travel / r + pitch change),
+// split into the spring wind-up N (delta_i - delta_i(0)), delta = motor angle / N - wheel
+// angle (both relative to the body), and the rest, creep and slip at the contact.
+// Printed front minus rear at the tick of the reported fight's maximum in the window and
+// at the window's start (what the edge inherits), with the spring fight (k/N) N delta / 2
+// it makes (DESIGN.md §8's fight of the spring torques, before the baseline median).
+void PrintWindUp(const occ::RobotConfig& robot, const occ::sim::RunResult& run,
+                 const occ::sim::EdgeMeasures& edge) {
+  const double n = robot.gear_ratio, r = robot.geometry.wheel_radius_m;
+  const occ::sim::Truth& t0 = run.truths.front();
+  auto split = [&](size_t k) {
+    const occ::sim::Truth& t = run.truths[k];
+    std::array<double, 4> x{}, windup{};
+    for (int i = 0; i < 4; ++i) {
+      const double travel = occ::IsFront(i) ? t.s_front_m - t0.s_front_m : t.s_rear_m - t0.s_rear_m;
+      x[i] = t.motor_angle_rad[i] - t0.motor_angle_rad[i] -
+             n * (travel / r + t.pitch_rad - t0.pitch_rad);
+      const double delta = t.motor_angle_rad[i] / n - t.wheel_angle_rad[i];
+      const double delta0 = t0.motor_angle_rad[i] / n - t0.wheel_angle_rad[i];
+      windup[i] = n * (delta - delta0);
+    }
+    return std::pair{FrontMinusRear(x), FrontMinusRear(windup)};
+  };
+  size_t peak = edge.window_begin;
+  double worst = -1.0;
+  for (size_t k = edge.window_begin; k < edge.window_end; ++k) {
+    const double f = std::abs(0.5 * FrontMinusRear(run.samples[k].wheel_torque_nm));
+    if (f > worst) {
+      worst = f;
+      peak = k;
+    }
+  }
+  const double k_over_n = robot.drivetrain_stiffness_nm_rad / n;
+  for (const auto& [what, k] :
+       {std::pair{"reported fight's peak", peak}, std::pair{"window start", edge.window_begin}}) {
+    const auto [x, windup] = split(k);
+    std::printf(
+        "  deviation from the geometry, front - rear, at the %s (%.2f s): %.3f rad (motor side), "
+        "spring wind-up %.3f rad, creep and slip %.4f rad; (k/N) wind-up / 2 = %.3f N m\n",
+        what, run.truths[k].time_s, x, windup, x - windup, 0.5 * k_over_n * windup);
+  }
+}
+
 // Reported minus the full rebuild, tick by tick over the run after the start-up (the
 // drives bring the rotors from rest within a few ms, faster than a tick resolves).
 void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
@@ -145,7 +194,10 @@ int main(int argc, char** argv) {
       const auto s = occ::sim::MeasureEdge(springs, {edges[e].begin_s_m, edges[e].end_s_m});
       std::printf("  spring torques: edge peak %.3f N m, fight %.3f N m, common-mode %.3f N m\n",
                   s->edge_peak_nm, s->fight_nm, s->common_nm);
-      if (decompose) PrintDecomposition(terms, {edges[e].begin_s_m, edges[e].end_s_m}, *m);
+      if (decompose) {
+        PrintDecomposition(terms, {edges[e].begin_s_m, edges[e].end_s_m}, *m);
+        PrintWindUp(robot, run, *m);
+      }
     }
     if (decompose) PrintRebuildError(terms.back(), run.samples);
     double max_spring = 0, max_slip = 0;

@@ -245,7 +245,8 @@ Residual ResidualOf(const DecomposedRun& r) {
 // what the tick cannot resolve: no bias per motor (a missing or wrong term, e.g. the
 // viscous friction's ~0.015 N m, would show), an rms within half the drive's
 // per-encoder-count current step and at least 99.9 % of the readings within one step
-// (the rest: power-direction switches, where the gear's blend is sharper than a tick).
+// (the rest: where the front motors stop and reverse at the apex, the gear's power-
+// direction blend and the Coulomb friction switch within less than a tick).
 // With the noise, the residual's rms is that of the noise and the tick's part combined.
 TEST(Validation, RebuiltWheelTorqueMatchesTheReportedTorqueTickByTick) {
   for (Drive d : {Drive::kEqual, Drive::kExactRatio, Drive::kExactPosition}) {
@@ -264,6 +265,32 @@ TEST(Validation, RebuiltWheelTorqueMatchesTheReportedTorqueTickByTick) {
     const double combined = std::hypot(rc.rms_nm, clean.current_noise_nm);
     EXPECT_NEAR(rn.rms_nm, combined, 0.05 * combined);
   }
+}
+
+// No drive here reads the currents, so the runs with and without current noise move
+// alike and their difference is the noise alone. On the reference track's third edge
+// the uncontrolled run arrives wound up, and 90 % of its small fight is below what the
+// 5 mA noise alone gives the §8 fight measure over that window and baseline.
+TEST(Validation, CurrentNoiseAloneExceedsTheThirdReferenceEdgesNinetyPercentBound) {
+  const DecomposedRun clean = RunDecomposed("reference", Drive::kExactPosition, false);
+  const DecomposedRun noisy = RunDecomposed("reference", Drive::kExactPosition, true);
+  ASSERT_EQ(clean.run.samples.size(), noisy.run.samples.size());
+  std::vector<MeasureSample> noise = noisy.run.samples;
+  for (size_t k = 0; k < noise.size(); ++k) {
+    ASSERT_EQ(clean.run.truths[k].spring_torque_nm, noisy.run.truths[k].spring_torque_nm);
+    for (int i = 0; i < kNumWheels; ++i) {
+      noise[k].wheel_torque_nm[i] -= clean.run.samples[k].wheel_torque_nm[i];
+    }
+  }
+  const EdgeSpan& third = clean.edges[2];
+  const auto m = MeasureEdge(noise, {third.begin_s_m, third.end_s_m});
+  ASSERT_TRUE(m.has_value());
+  const double uncontrolled = Cached("reference", Drive::kEqual).edges[2].fight_nm;
+  std::printf(
+      "[noise] reference third edge: fight of the current noise alone %.3f N m; 90 %% of the "
+      "uncontrolled fight %.3f N m needs <= %.3f N m\n",
+      m->fight_nm, uncontrolled, 0.1 * uncontrolled);
+  EXPECT_GT(m->fight_nm, 0.1 * uncontrolled);
 }
 
 // The fight of each partial sum at the reference apex (the README's decomposition):
