@@ -163,6 +163,12 @@ int main(int argc, char** argv) {
                    : drive == "exact" ? occ::sim::Drive::kExactRatio
                                       : occ::sim::Drive::kExactPosition;
     const occ::sim::RunResult run = occ::sim::RunTrack(&sim, d, v, 600.0, true);
+    if (d == occ::sim::Drive::kExactPosition) {
+      // ExactPositionDrive's correction gain: a quarter of the drive's slowest hold pole.
+      const occ::sim::ExactPositionDrive position(sim);
+      std::printf("exact-position: drive hold pole %.2f /s, correction gain K %.2f /s\n",
+                  occ::sim::DriveHoldPole(robot), position.correction_gain_1_s());
+    }
     std::printf("track %s, drive %s at %.1f mm/s, %.0f Hz tick, substep %.3g s, RK%d\n",
                 track_file.c_str(), drive.c_str(), v * 1e3, rate_hz, substep_s, order);
     std::printf("simulated %.2f s in %.3f s wall: %.0fx real time (%s)\n", run.sim_s, run.wall_s,
