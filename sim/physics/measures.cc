@@ -81,6 +81,13 @@ double Reduction(double controlled, double uncontrolled) {
   return uncontrolled != 0.0 ? 1.0 - controlled / uncontrolled : 0.0;
 }
 
+std::optional<double> RemovableReduction(double controlled, double uncontrolled, double floor_nm,
+                                         double min_removable_nm) {
+  const double removable = uncontrolled - floor_nm;
+  if (!(removable > min_removable_nm)) return std::nullopt;
+  return 1.0 - (controlled - floor_nm) / removable;
+}
+
 double Slip(const std::array<double, 4>& motor_travel_rad, double gear_ratio, double wheel_radius_m,
             double real_distance_m) {
   double out = 0.0;

@@ -46,6 +46,24 @@ std::optional<EdgeMeasures> MeasureEdge(const std::vector<MeasureSample>& sample
 // 1 - controlled / uncontrolled (both edge peaks or both fights).
 double Reduction(double controlled, double uncontrolled);
 
+// The common-mode part of an edge peak (DESIGN.md §6) is EdgeMeasures::common_nm: the
+// edge-peak measure of the mean wheel torque c = (front + rear) / 2 (both sides). Per side
+// and tick, with f = (front - rear) / 2 the fight, max(|front|, |rear|) = |c| + |f|: a speed
+// ratio moves f; c is the load the edge adds when the pairs share it equally
+// (tau_front = tau_rear = Q / (|j_front| + |j_rear|) for the generalised load Q and the
+// motor Jacobians j = dpsi/dsigma, the split that minimises the larger torque). The
+// common-mode floor of an edge is the common_nm of a run whose pairs do not fight there:
+// the q_m drive followed in position from ground truth (Drive::kExactPosition, run.h),
+// same track, orientation, robot and seed. An edge peak can come down to that floor, not
+// below it, whatever the speed ratio.
+
+// Reduction of the part of the edge peak that a speed ratio can remove:
+// 1 - (controlled - floor) / (uncontrolled - floor). Empty where the uncontrolled run
+// rises less than `min_removable_nm` above the floor (nothing to remove beyond the
+// measure's own noise; the ratio is then noise over noise).
+std::optional<double> RemovableReduction(double controlled, double uncontrolled, double floor_nm,
+                                         double min_removable_nm);
+
 // Slip by the thesis' Table D.1 method: output distance = motor angle travelled / gear
 // ratio * r, averaged over the motors, against the real wheel-centre path length.
 double Slip(const std::array<double, 4>& motor_travel_rad, double gear_ratio, double wheel_radius_m,

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -69,17 +70,134 @@ inline double AbsPeakReduction(const RunResult& run, const RunResult& ref, int i
   return sim::Reduction(Edge(run, i).peak_abs_nm, Edge(ref, i).peak_abs_nm);
 }
 
-// The exact-ratio drive of the simulator alone (ground truth q_m): the common-mode part.
-inline std::vector<sim::EdgeMeasures> ExactRatio(const std::string& track) {
-  const ComposeConfig c = LoadComposeConfig(".", track, Stages{});
-  sim::Simulator sim(c.sim_robot, c.track, c.sim);
-  const sim::RunResult r =
-      sim::RunTrack(&sim, sim::Drive::kExactRatio, c.track.drive_speed_m_s, kMaxTime_s);
-  std::vector<sim::EdgeMeasures> out;
-  for (const auto& span : sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m)) {
-    out.push_back(*sim::MeasureEdge(r.samples, {span.begin_s_m, span.end_s_m}));
+// A drive of the simulator alone from ground truth (sim/physics/run.h) on the
+// composition's simulated robot and track (`edit` applied, as for the controlled runs),
+// with the §8 measures per edge of:
+//   edges        the reported (current-based) wheel torques;
+//   springs      the ground-truth spring torques;
+//   equal_share  EqualShareReading below, rebuilt from the springs and the motion alone.
+struct Reference {
+  std::vector<sim::EdgeMeasures> edges, springs, equal_share;
+};
+
+// The common-mode floor rebuilt from ground truth, without the current: per tick the
+// generalised load the springs carry, Q = sum_i tau_s,i j_i (j_i = dpsi_i/dsigma =
+// (ds_i/dsigma)/r + dtheta/dsigma, the motor-side Jacobian of wheel i), shared equally,
+// tau_i = sign(j_i) Q / sum_i |j_i| (the split with the smallest largest torque:
+// sim/physics/measures.h), then read as the drive reads current, I k_t N eta (DESIGN.md
+// §8): a motor driving its wheel carries tau / (N eta), read as tau; a back-driven one
+// carries tau eta / N, read as eta^2 tau; plus the motor's Coulomb and viscous friction
+// times N eta. Nominal parameters; left out: the current noise, the rotor's acceleration
+// torque and the drives' parameter spread.
+inline std::vector<sim::MeasureSample> EqualShareReading(const sim::Simulator& sim,
+                                                         const sim::RunResult& run) {
+  const RobotConfig& robot = sim.robot();
+  const double r = robot.geometry.wheel_radius_m, n = robot.gear_ratio;
+  const double eta = robot.gear_efficiency;
+  std::vector<sim::MeasureSample> out = run.samples;
+  const std::vector<sim::Truth>& t = run.truths;
+  for (size_t k = 0; k < out.size(); ++k) {
+    const sim::BodyJacobians jac = sim.body().JacobiansAt(sim.body().SigmaForFront(t[k].s_front_m));
+    const double j_front = jac.ds_front / r + jac.dpitch, j_rear = jac.ds_rear / r + jac.dpitch;
+    double load = 0.0, sum_j = 0.0;
+    for (int i = 0; i < kNumWheels; ++i) {
+      const double j = IsFront(i) ? j_front : j_rear;
+      load += t[k].spring_torque_nm[i] * j;
+      sum_j += std::abs(j);
+    }
+    const size_t a = k > 0 ? k - 1 : k, b = k + 1 < out.size() ? k + 1 : k;
+    for (int i = 0; i < kNumWheels; ++i) {
+      const double j = IsFront(i) ? j_front : j_rear;
+      const double tau = (j < 0.0 ? -load : load) / sum_j;
+      const double omega =
+          b > a ? (t[b].motor_angle_rad[i] - t[a].motor_angle_rad[i]) / (t[b].time_s - t[a].time_s)
+                : 0.0;
+      const double gear = tau * omega >= 0.0 ? tau : eta * eta * tau;
+      const double friction = robot.motor.coulomb_friction_nm * ((omega > 0) - (omega < 0)) +
+                              robot.motor.viscous_friction_nm_s_rad * omega;
+      out[k].wheel_torque_nm[i] = gear + n * eta * friction;
+    }
   }
   return out;
+}
+
+inline Reference ReferenceDrive(const std::string& track, sim::Drive drive, const Edit& edit = {}) {
+  ComposeConfig c = LoadComposeConfig(".", track, Stages{});
+  if (edit) edit(&c);
+  sim::Simulator sim(c.sim_robot, c.track, c.sim);
+  const sim::RunResult r =
+      sim::RunTrack(&sim, drive, c.track.drive_speed_m_s, kMaxTime_s, /*keep_truth=*/true);
+  EXPECT_TRUE(r.finished) << track;
+  std::vector<sim::MeasureSample> springs = r.samples;
+  for (size_t k = 0; k < springs.size(); ++k)
+    springs[k].wheel_torque_nm = r.truths[k].spring_torque_nm;
+  const std::vector<sim::MeasureSample> share = EqualShareReading(sim, r);
+  Reference out;
+  for (const auto& span : sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m)) {
+    const sim::EdgeFeature f{span.begin_s_m, span.end_s_m};
+    out.edges.push_back(*sim::MeasureEdge(r.samples, f));
+    out.springs.push_back(*sim::MeasureEdge(springs, f));
+    out.equal_share.push_back(*sim::MeasureEdge(share, f));
+  }
+  return out;
+}
+
+// The exact-ratio drive of the simulator alone (ground truth q_m as speeds).
+inline std::vector<sim::EdgeMeasures> ExactRatio(const std::string& track) {
+  return ReferenceDrive(track, sim::Drive::kExactRatio).edges;
+}
+
+// The common-mode floor of every edge (sim/physics/measures.h): the q_m drive followed in
+// position from ground truth, whose pairs do not fight in the springs.
+inline Reference Floor(const std::string& track, const Edit& edit = {}) {
+  return ReferenceDrive(track, sim::Drive::kExactPosition, edit);
+}
+
+// One motor's current noise as wheel torque, one sigma: 5 mA x k_t x N x eta = 0.0115 N m.
+inline double TorqueNoiseSigma(const RobotConfig& robot) {
+  return robot.current_noise_a * robot.motor.torque_constant_nm_a * robot.gear_ratio *
+         robot.gear_efficiency;
+}
+
+// How far above the common-mode floor a controlled edge peak may stay when only the common
+// mode is left. Per side and tick max(|front|, |rear|) = |c| + |f|, so a fight adds at most
+// itself: the default law leaves |front - rear| up to its deadband (margin_nm, 0.05 N m)
+// untouched, i.e. f <= 0.025 N m, and the deadband covers that plus the PI's lag. The floor
+// is the mean of four motors, the edge peak one motor's maximum: that motor's current noise
+// adds up to its extreme over the window's thousands of ticks, about 4 sigma (0.046 N m).
+// Together 0.096 N m.
+inline double CommonModeMargin(const ComposeConfig& c) {
+  return c.feedback.margin_nm + 4.0 * TorqueNoiseSigma(c.robot);
+}
+
+// The fight at an edge at the floor of its measure: no larger than what the fight-free
+// reference reports there (its current noise, rotor acceleration and the gear's
+// direction-dependent reading, whose spring fight stays under 0.15 N m: sim/README.md,
+// Validation 4) plus the default law's deadband.
+inline void ExpectFightAtItsFloor(const RunResult& run, const Reference& floor, int edge,
+                                  const ComposeConfig& c, const std::string& what) {
+  const sim::EdgeMeasures& m = Edge(run, edge);
+  std::printf("%s edge %d: fight %.3f N m, fight-free reference's fight %.3f (+ deadband %.3f)\n",
+              what.c_str(), edge, m.fight_nm, floor.edges.at(edge).fight_nm, c.feedback.margin_nm);
+  EXPECT_LE(m.fight_nm, floor.edges.at(edge).fight_nm + c.feedback.margin_nm)
+      << what << " edge " << edge;
+}
+
+// What is left at an edge where a reduction target is missed is the common mode: the
+// edge peak within CommonModeMargin of the floor, the run's own common-mode part equal to
+// the floor within the current noise's extreme (4 sigma), and the fight at its floor.
+inline void ExpectOnlyCommonModeLeft(const RunResult& run, const Reference& floor, int edge,
+                                     const ComposeConfig& c, const std::string& what) {
+  const sim::EdgeMeasures& m = Edge(run, edge);
+  const sim::EdgeMeasures& f = floor.edges.at(edge);
+  std::printf(
+      "%s edge %d: edge peak %.3f N m, common-mode floor %.3f (+ margin %.3f), own common-mode "
+      "part %.3f\n",
+      what.c_str(), edge, m.edge_peak_nm, f.common_nm, CommonModeMargin(c), m.common_nm);
+  EXPECT_LE(m.edge_peak_nm, f.common_nm + CommonModeMargin(c)) << what << " edge " << edge;
+  EXPECT_NEAR(m.common_nm, f.common_nm, 4.0 * TorqueNoiseSigma(c.robot))
+      << what << " edge " << edge;
+  ExpectFightAtItsFloor(run, floor, edge, c, what);
 }
 
 }  // namespace occ::compose::targets
