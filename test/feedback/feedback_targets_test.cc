@@ -71,7 +71,7 @@ TEST(FeedbackTargets, HorizontalDefaultRemovesTheFightAtTheConcaveEdgeAndTheApex
   const ComposeConfig c = LoadComposeConfig(".", kHorizontal, FbDefault());
   const Reference floor = Floor(kHorizontal);
   ExpectOnlyCommonModeLeft(fb, floor, kConcave2, c, "horizontal default");
-  EXPECT_GE(Removable(fb, none, floor, kConcave2, c), 0.60);  // 72 %
+  EXPECT_GE(Removable(fb, none, floor, kConcave2, c), 0.60);  // 71 %
   EXPECT_LE(std::abs(fb.slip), 0.001);
   // The thesis' rear-only proportional law is weak at the apex (App. C.2, §5.3.2).
   EXPECT_LT(PeakReduction(thesis, none, kApex), 0.5);
