@@ -1,5 +1,6 @@
 // Test tool: sends or receives occ::motor_state_t with known contents.
-//   occ_lcm_exchange send --seq N [--repeat K]   publishes K copies, 20 ms apart
+//   occ_lcm_exchange send --seq N [--repeat K] [--interval-us U]   publishes K copies, U apart
+//     (20 ms by default; each copy's seq is N + its index with --count-up)
 //   occ_lcm_exchange receive --seq N [--timeout-ms T]   exits 0 on the first valid copy
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -46,10 +47,14 @@ int main(int argc, char** argv) {
   int64_t seq = 1;
   int repeat = 1;
   int timeout_ms = 2000;
+  int interval_us = 20000;
+  bool count_up = false;
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   auto* send = app.add_subcommand("send", "publish the message");
   send->add_option("--seq", seq, "sequence number")->required();
-  send->add_option("--repeat", repeat, "number of copies, 20 ms apart");
+  send->add_option("--repeat", repeat, "number of copies");
+  send->add_option("--interval-us", interval_us, "time between copies")->capture_default_str();
+  send->add_flag("--count-up", count_up, "copy k carries seq N + k");
   auto* receive = app.add_subcommand("receive", "wait for the message");
   receive->add_option("--seq", seq, "sequence number")->required();
   receive->add_option("--timeout-ms", timeout_ms, "give up after this long");
@@ -63,9 +68,13 @@ int main(int argc, char** argv) {
   }
   const occ::motor_state_t expected = Expected(seq);
   if (*send) {
+    const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < repeat; ++i) {
-      lcm.publish(occ::channel::kMotorState, &expected);
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      occ::motor_state_t m = expected;
+      if (count_up) m.seq = seq + i;
+      lcm.publish(occ::channel::kMotorState, &m);
+      std::this_thread::sleep_until(start +
+                                    std::chrono::microseconds(int64_t{interval_us} * (i + 1)));
     }
     return 0;
   }

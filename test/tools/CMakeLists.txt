@@ -7,3 +7,9 @@ add_test(NAME replay_reproduces_recorded_run
                  ${OCC_LCM_PREFIX}/bin)
 set_tests_properties(replay_reproduces_recorded_run PROPERTIES LABELS integration TIMEOUT 240
                      SKIP_RETURN_CODE 77 RUN_SERIAL TRUE WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# occ_record keeps every message of a burst that lcm-logger's default queue can drop.
+add_test(NAME record_keeps_every_message_of_a_burst
+         COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/record_burst_test.sh
+                 ${PROJECT_BINARY_DIR} ${OCC_LCM_PREFIX}/bin ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+set_tests_properties(record_keeps_every_message_of_a_burst PROPERTIES LABELS integration TIMEOUT 60)
