@@ -14,12 +14,6 @@ std::string Num(double v) {
   return buf;
 }
 
-std::string Num3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -31,23 +25,23 @@ std::string Quote(const std::string& s) {
 
 void FeedbackYaml(const FeedbackFit& f, std::ostringstream& y) {
   y << "feedback:  # occ_feedback --calibration (src/feedback/README.md); calib/README.md\n";
-  // Three significant digits: G is known to ~1 % (fit.sigma), and more digits would only carry
-  // the recording's accidents (a few ticks the recorder lost) into the controller.
-  const double kp = std::stod(Num3(f.kp_m_s_per_nm));  // ki = z kp of the kp written
-  y << "  kp_m_s_per_nm: " << Num3(kp) << "\n";
-  y << "  ki_m_s_per_nm_s: " << Num3(f.zero_rad_s * kp) << "\n";
-  y << "  margin_nm: " << Num3(f.margin_nm) << "\n";
+  // FitFeedback has rounded them to three significant digits (feedback_fit.cc says why).
+  y << "  kp_m_s_per_nm: " << Num(f.kp_m_s_per_nm) << "\n";
+  y << "  ki_m_s_per_nm_s: " << Num(f.ki_m_s_per_nm_s) << "\n";
+  y << "  margin_nm: " << Num(f.margin_nm) << "\n";
   y << "  model: {law: \"fight = G * mismatched travel + c\", crossover_rad_s: "
     << Num(f.crossover_rad_s) << ", crossover_rule: " << Quote(f.crossover_rule)
     << ", lag_sum_s: " << Num(f.lag_sum_s) << ", mode_rad_s: " << Num(f.mode_rad_s)
     << ", zero_rad_s: " << Num(f.zero_rad_s)
-    << ", kp: \"crossover / G\", ki: \"zero * kp\", margin: \"3 residual sigmas\"}\n";
+    << ", kp: \"crossover / G\", ki: \"zero * kp\", margin: \"" << Num(f.margin_sigmas)
+    << " sigmas of the compared difference's noise\"}\n";
   const Estimate& g = f.stiffness;
   y << "  fit: {" << g.key << ": {value: " << Num(g.value) << ", sigma: " << Num(g.sigma)
     << ", nominal: " << Num(g.nominal) << "}, kp_sigma: " << Num(f.kp_sigma)
     << ", residual_rms_nm: " << Num(f.rms_nm) << ", noise_nm: " << Num(f.noise_nm)
-    << ", samples: " << f.samples << ", crossings: " << f.crossings << ", note: " << Quote(f.note)
-    << "}\n";
+    << ", noise_side_nm: [" << Num(f.noise_side_nm[0]) << ", " << Num(f.noise_side_nm[1])
+    << "], noise_window_s: " << Num(f.noise_window_s) << ", samples: " << f.samples
+    << ", crossings: " << f.crossings << ", note: " << Quote(f.note) << "}\n";
 }
 
 }  // namespace
@@ -115,13 +109,17 @@ std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult* mo
     if (feedback->fitted) {
       const Estimate& g = feedback->stiffness;
       r << "G = " << Num(g.value) << " ± " << Num(g.sigma) << " N m per m (robot file k/r "
-        << Num(g.nominal) << "), residual RMS " << Num(feedback->rms_nm) << " N m, noise behind "
-        << "the filter " << Num(feedback->noise_nm) << " N m; " << feedback->note << ".\n\n"
+        << Num(g.nominal) << "), residual RMS " << Num(feedback->rms_nm)
+        << " N m; noise of the compared torque difference (compensated, filtered, its part "
+           "faster than the loop) "
+        << Num(feedback->noise_side_nm[0]) << " / " << Num(feedback->noise_side_nm[1])
+        << " N m left / right; " << feedback->note << ".\n\n"
         << "Gains: kp = " << Num(feedback->crossover_rad_s)
         << " rad/s / G = " << Num(feedback->kp_m_s_per_nm) << " ± " << Num(feedback->kp_sigma)
         << " m/s per N m, ki = " << Num(feedback->zero_rad_s)
         << " rad/s · kp = " << Num(feedback->ki_m_s_per_nm_s)
-        << " m/s per N m s, margin = 3 noise sigmas = " << Num(feedback->margin_nm)
+        << " m/s per N m s, margin = " << Num(feedback->margin_sigmas)
+        << " sigmas of the noisier side = " << Num(feedback->margin_nm)
         << " N m.\n\n![fight](calibration_fight.png)\n";
     } else {
       r << "\n\n" << feedback->note << "\n";

@@ -23,6 +23,7 @@ constexpr double kLimitFraction = 0.9;    // ticks with a wheel above 90 % of th
 
 struct Sample {
   double t_s, travel_m, torque_nm;
+  double compared_nm;  // what the controller compares: filtered, compensated front - rear
   int side;
   size_t group;  // crossing and side: its own offset
 };
@@ -39,8 +40,12 @@ ff::FeedforwardConfig TableConfig(const RobotConfig& robot) {
 // table, as if both wheels of a pair were the side's (the motor commands give the plan's
 // direction); its status gives the leader, the profile's ratio and the follower's travel
 // beyond the geometry's (cam error).
-void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::vector<Sample>* out,
-             size_t* crossings) {
+// Beside the fight, every sample carries the torque difference the feedback compares, run
+// through the controller's own processing (feedback::FeedbackController::FilterTorques:
+// the rotor's acceleration torque removed, then the first-order low-pass at filter_hz, on
+// every finite wheel state): the margin is set from its noise (README).
+void Extract(const RunData& run, const RobotConfig& robot, double filter_hz, size_t* groups,
+             std::vector<Sample>* out, size_t* crossings) {
   if (run.obstacles.empty() || run.wheel.size() < 2 || run.cmd.empty()) return;
   std::map<int64_t, const occ::motor_cmd_t*> cmd_by_seq;
   for (const occ::motor_cmd_t& c : run.cmd) cmd_by_seq[c.seq] = &c;
@@ -53,11 +58,26 @@ void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::
   int direction = 1;
   const size_t group_base = *groups;
   int crossing[2] = {-1, -1};
-  std::array<double, kNumWheels> wheel_cmd{}, average{};
+  std::array<double, kNumWheels> wheel_cmd{}, average{}, compared{};
   std::array<double, 2> armed[2] = {};  // front, rear torque at the announcement, per side
+  const occ::wheel_state_t* filtered_last = nullptr;  // the controller's previous state
   for (size_t k = 0; k < run.wheel.size(); ++k) {
     const occ::wheel_state_t& w = run.wheel[k];
     const double dt = k == 0 ? 0.0 : (w.utime - run.wheel[k - 1].utime) * 1e-6;
+    bool finite = true;
+    for (int i = 0; i < kNumWheels; ++i) {
+      finite = finite && std::isfinite(w.torque_nm[i]) && std::isfinite(w.speed_m_s[i]);
+    }
+    if (finite) {  // the controller's filter (it rejects non-finite states)
+      const double dtf = filtered_last ? (w.utime - filtered_last->utime) * 1e-6 : 0.0;
+      const bool first = filtered_last == nullptr || dtf <= 0.0 || dtf > 1.0;
+      const double a = first ? 1.0 : 1.0 - std::exp(-2.0 * M_PI * filter_hz * dtf);
+      for (int i = 0; i < kNumWheels; ++i) {
+        const double accel = first ? 0.0 : (w.speed_m_s[i] - filtered_last->speed_m_s[i]) / r / dtf;
+        compared[i] += a * (w.torque_nm[i] - rotor_wheel * accel - compared[i]);
+      }
+      filtered_last = &w;
+    }
     // The command answering this tick drives the next step (held if it was not recorded).
     const auto it = cmd_by_seq.find(w.seq);
     if (it != cmd_by_seq.end()) {
@@ -118,26 +138,51 @@ void Extract(const RunData& run, const RobotConfig& robot, size_t* groups, std::
       const double rho = front_leads ? q : (q != 0.0 ? 1.0 / q : 0.0);
       const double tf = torque[f] - armed[side][0], tb = torque[b] - armed[side][1];
       const double fight = front_leads ? tb - rho * tf : tf - rho * tb;
-      out->push_back({w.utime * 1e-6, direction * s.cam_error_m, fight, side,
+      const double e = direction * (compared[f] - compared[b]);
+      out->push_back({w.utime * 1e-6, direction * s.cam_error_m, fight, e, side,
                       group_base + 2 * static_cast<size_t>(crossing[side]) + side});
     }
   }
 }
 
-// The white part of one side's residual: tick-to-tick differences within a crossing
-// (slow model errors cancel in them; white noise of sigma s gives differences of s sqrt 2).
-std::vector<double> TickDifferences(const std::vector<Sample>& s, const std::vector<double>& res,
-                                    int side) {
+// One side's compared torque difference about its centred mean over +-half_ticks, within
+// contiguous stretches of one crossing (a gap longer than 1.5 ticks ends a stretch): what
+// varies faster than that window. Ticks without a full window are left out.
+std::vector<double> FastPart(const std::vector<Sample>& s, int side, double tick_s,
+                             size_t half_ticks) {
   std::vector<double> out;
-  size_t last = SIZE_MAX;
+  std::vector<size_t> stretch;
+  auto flush = [&]() {
+    if (stretch.size() >= 2 * half_ticks + 1) {
+      std::vector<double> sum(stretch.size() + 1, 0.0);  // prefix sums
+      for (size_t j = 0; j < stretch.size(); ++j) sum[j + 1] = sum[j] + s[stretch[j]].compared_nm;
+      for (size_t j = half_ticks; j + half_ticks < stretch.size(); ++j) {
+        const double mean =
+            (sum[j + half_ticks + 1] - sum[j - half_ticks]) / double(2 * half_ticks + 1);
+        out.push_back(s[stretch[j]].compared_nm - mean);
+      }
+    }
+    stretch.clear();
+  };
   for (size_t k = 0; k < s.size(); ++k) {
     if (s[k].side != side) continue;
-    if (last != SIZE_MAX && s[last].group == s[k].group && s[k].t_s - s[last].t_s < 0.1) {
-      out.push_back((res[k] - res[last]) / std::sqrt(2.0));
+    if (!stretch.empty()) {
+      const Sample& last = s[stretch.back()];
+      if (last.group != s[k].group || s[k].t_s - last.t_s > 1.5 * tick_s) flush();
     }
-    last = k;
+    stretch.push_back(k);
   }
+  flush();
   return out;
+}
+
+// v to `digits` significant digits, the double nearest the decimal (as printf's %.3g
+// and reading it back give): an integer times or over an exact power of ten.
+double RoundSignificant(double v, int digits) {
+  if (!(v != 0.0) || !std::isfinite(v)) return v;
+  const int shift = digits - 1 - static_cast<int>(std::floor(std::log10(std::abs(v))));
+  const double scale = std::pow(10.0, std::abs(shift));
+  return shift >= 0 ? std::round(v * scale) / scale : std::round(v / scale) * scale;
 }
 
 double RobustSigma(std::vector<double> v) {
@@ -164,7 +209,7 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
   size_t groups = 0;
   for (const RunData& run : runs) {
     const size_t before = samples.size();
-    Extract(run, robot, &groups, &samples, &fit.crossings);
+    Extract(run, robot, o.filter_hz, &groups, &samples, &fit.crossings);
     if (samples.size() > before) ++fit.obstacle_runs;
   }
   fit.samples = samples.size();
@@ -234,7 +279,7 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
     fit.iterations += static_cast<int>(summary.iterations.size());
     for (size_t k = 0; k < samples.size(); ++k) {
       const Sample& s = samples[k];
-      res[k] = s.torque_nm - g * 1e3 * s.travel_m - offsets[s.group];
+      res[k] = Evaluate(FightResidual{s.travel_m, s.torque_nm, 1.0}, g, offsets[s.group]);
     }
     sigma = std::max(1e-4, Rms(res));
     if (pass == 1) {
@@ -250,13 +295,6 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
     }
   }
   fit.rms_nm = Rms(res);
-  // Torque noise behind the feedback's filter: white noise of sigma s at the tick leaves
-  // s sqrt(alpha / (2 - alpha)) behind a first-order filter of gain alpha per tick.
-  std::vector<double> white = TickDifferences(samples, res, 0);
-  const std::vector<double> right = TickDifferences(samples, res, 1);
-  white.insert(white.end(), right.begin(), right.end());
-  const double alpha = 1.0 - std::exp(-2.0 * M_PI * o.filter_hz * tick_s);
-  fit.noise_nm = RobustSigma(white) * std::sqrt(alpha / (2.0 - alpha));
   fit.stiffness.value = g * 1e3;
   fit.stiffness.fitted = summary.IsSolutionUsable();
   if (!fit.stiffness.fitted) {
@@ -281,10 +319,25 @@ FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& rob
     fit.crossover_rad_s = by_mode;
     fit.crossover_rule = Fmt("%.2f x the drivetrain mode %.1f rad/s", o.mode_ratio, fit.mode_rad_s);
   }
-  fit.kp_m_s_per_nm = fit.crossover_rad_s / fit.stiffness.value;
+  // Three significant digits: G is known to ~1 % (its sigma), and more digits would only
+  // carry the recording's accidents (a few ticks the recorder lost) into the controller.
+  // Rounded here, so that the file, the report and stdout carry the gains the controller
+  // gets; ki = z times the kp used.
+  fit.kp_m_s_per_nm = RoundSignificant(fit.crossover_rad_s / fit.stiffness.value, 3);
   fit.kp_sigma = fit.kp_m_s_per_nm * fit.stiffness.sigma / fit.stiffness.value;
-  fit.ki_m_s_per_nm_s = o.zero_rad_s * fit.kp_m_s_per_nm;
-  fit.margin_nm = o.margin_sigmas * fit.noise_nm;
+  fit.ki_m_s_per_nm_s = RoundSignificant(o.zero_rad_s * fit.kp_m_s_per_nm, 3);
+  // The margin: the noise floor of what the controller compares (README): per side, the
+  // compared difference's part faster than the loop (about its centred mean over
+  // +-1/omega_c), robust sigma; the noisier side sets it (one margin serves both).
+  const size_t half_ticks =
+      std::max<size_t>(1, static_cast<size_t>(std::lround(1.0 / (fit.crossover_rad_s * tick_s))));
+  fit.noise_window_s = (2 * half_ticks + 1) * tick_s;
+  for (int side = 0; side < 2; ++side) {
+    fit.noise_side_nm[side] = RobustSigma(FastPart(samples, side, tick_s, half_ticks));
+  }
+  fit.noise_nm = std::max(fit.noise_side_nm[0], fit.noise_side_nm[1]);
+  fit.margin_sigmas = o.margin_sigmas;
+  fit.margin_nm = RoundSignificant(o.margin_sigmas * fit.noise_nm, 3);
   fit.note = Fmt("%.0f ticks over ", double(samples.size()), 0.0) + std::to_string(fit.crossings) +
              " crossings in " + std::to_string(fit.obstacle_runs) +
              " run(s); mismatched travel spans " + Fmt("%.2f mm", fit.travel_span_m * 1e3);

@@ -9,7 +9,8 @@
 //       (rho = the profile's follower/leader speed ratio; rotor acceleration removed)
 //   --> one Ceres problem: y = G x + c (c per crossing and side), Huber loss
 //   --> G [N m per m] with its standard deviation; kp = omega_c / G, ki = z kp; the
-//       margin from the noise of the fit's residual behind the feedback's low-pass
+//       margin from the noise of what the controller compares: the rotor-compensated,
+//       low-passed front - rear torque difference, its part faster than the loop
 #pragma once
 
 #include <cstddef>
@@ -31,8 +32,8 @@ struct FeedbackFitOptions {
   double mode_ratio = 0.5;
   double crossover_rad_s = 0.0;
   double zero_rad_s = 40.0;
-  double filter_hz = 20.0;          // the feedback's torque low-pass (config/feedback.yaml)
-  double margin_sigmas = 3.0;       // deadband = this many residual sigmas behind the filter
+  double filter_hz = 20.0;     // the feedback's torque low-pass (config/feedback.yaml)
+  double margin_sigmas = 3.0;  // deadband = this many sigmas of the compared difference's noise
   double min_travel_span_m = 2e-4;  // excitation: x must span at least this
   double huber_sigmas = 3.0;
   bool progress = true;
@@ -49,7 +50,10 @@ struct FeedbackFit {
   bool fitted = false;
   std::string note;    // why not fitted, or what the data were
   Estimate stiffness;  // G, key "fight_stiffness_nm_per_m"
+  // kp, ki and the margin rounded to three significant digits (feedback_fit.cc says why);
+  // ki = z times the rounded kp, rounded.
   double kp_m_s_per_nm = 0.0, kp_sigma = 0.0, ki_m_s_per_nm_s = 0.0, margin_nm = 0.0;
+  double margin_sigmas = 0.0;
   double crossover_rad_s = 0.0, zero_rad_s = 0.0;
   // The small lags behind omega_c [s]: torque filter, two ticks, drive speed loop, its filter.
   double lag_filter_s = 0.0, lag_ticks_s = 0.0, lag_drive_s = 0.0, lag_speed_filter_s = 0.0;
@@ -57,7 +61,12 @@ struct FeedbackFit {
   double mode_rad_s = 0.0;     // the drivetrain mode: rotor inertia on the fitted stiffness
   std::string crossover_rule;  // which bound set omega_c
   double rms_nm = 0.0;         // residual RMS of the fit
-  double noise_nm = 0.0;       // robust sigma of the residual behind the low-pass
+  // Noise of the compared difference (filtered, compensated front - rear, per side): robust
+  // sigma of its part faster than the loop (about its centred mean over noise_window_s =
+  // 2/omega_c); noise_nm is the noisier side's, the margin margin_sigmas times it.
+  double noise_side_nm[2] = {0.0, 0.0};
+  double noise_window_s = 0.0;
+  double noise_nm = 0.0;
   double travel_span_m = 0.0;  // excitation: span of x
   size_t samples = 0, crossings = 0, obstacle_runs = 0;
   int iterations = 0;

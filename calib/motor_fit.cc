@@ -45,11 +45,12 @@ MechanicalResidual MechanicalOf(const Window& w, double inv_sigma) {
   return {w.mean_current_a, w.mean_speed_rad_s, w.mean_shape,
           w.accel_rad_s2,   w.mean_fight_nm,    inv_sigma};
 }
-template <class Functor, class... Params>
-double Evaluate(const Functor& f, const Params&... params) {
-  double residual = 0.0;
-  f(&params..., &residual);
-  return residual;
+
+// The first pass's residual sigma: the robot file's current noise (0.005 A if it has none)
+// in the mean of a window of `ticks` samples; the second pass uses the first's RMS.
+double WindowNoise(const RobotConfig& nominal, int ticks) {
+  const double noise = nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005;
+  return noise / std::sqrt(double(std::max(1, ticks)));
 }
 
 bool Usable(const occ::motor_state_t& m, int i) {
@@ -278,10 +279,8 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
   double p_r = fit.resistance.value, p_ke = fit.back_emf.value * 1e3;
   double p_b = fit.viscous.value * 1e6, p_tc = fit.coulomb.value * 1e3,
          p_j = fit.inertia.value * 1e7;
-  double sigma_e = (nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005) /
-                   std::sqrt(double(std::max(1, o.electrical_window_ticks)));
-  double sigma_m = (nominal.current_noise_a > 0 ? nominal.current_noise_a : 0.005) /
-                   std::sqrt(double(o.window_ticks));
+  double sigma_e = WindowNoise(nominal, o.electrical_window_ticks);
+  double sigma_m = WindowNoise(nominal, o.window_ticks);
   ceres::Solver::Summary summary;
   std::vector<double> e_res, m_res;
   for (int pass = 0; pass < 2; ++pass) {

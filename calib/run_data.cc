@@ -34,8 +34,6 @@ RunData ReadRun(const std::string& file, const ReadOptions& options) {
       run.cmd.push_back(log.Decode<occ::motor_cmd_t>());
     } else if (ev->channel == channel::kObstacle) {
       run.obstacles.push_back(log.Decode<occ::obstacle_t>());
-    } else if (ev->channel == channel::kFbStatus) {
-      run.fb.push_back(log.Decode<occ::feedback_status_t>());
     }
   }
   run.damage = log.damage();
@@ -46,7 +44,6 @@ RunData ReadRun(const std::string& file, const ReadOptions& options) {
   SortUnique(&run.motor);
   SortUnique(&run.wheel);
   SortUnique(&run.cmd);
-  SortUnique(&run.fb);
   return run;
 }
 

@@ -1,12 +1,11 @@
 // What the calibration reads from a recorded run: the motor ticks (the bridge's or the
 // simulator's OCC_MOTOR_STATE) and, for the feedback gain, the wheel state, the motor
-// commands, the obstacle announcements and the feedback's status. One RunData per log file.
+// commands and the obstacle announcements. One RunData per log file.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "occ/feedback_status_t.hpp"
 #include "occ/motor_cmd_t.hpp"
 #include "occ/motor_state_t.hpp"
 #include "occ/obstacle_t.hpp"
@@ -20,7 +19,6 @@ struct RunData {
   std::vector<occ::wheel_state_t> wheel;   // by seq
   std::vector<occ::motor_cmd_t> cmd;       // by seq
   std::vector<occ::obstacle_t> obstacles;  // in log order (utime: the tick announced at)
-  std::vector<occ::feedback_status_t> fb;  // by seq (empty: no feedback ran)
   std::string damage;                      // non-empty: the log was cut here (--skip-bad)
 };
 

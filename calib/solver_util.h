@@ -10,6 +10,15 @@ namespace occ::calib {
 
 double Rms(const std::vector<double>& v);
 
+// One residual of a Ceres functor (the one definition of its model) at the given
+// parameter blocks: for the residual RMS, the second pass's weights and the report.
+template <class Functor, class... Params>
+double Evaluate(const Functor& f, const Params&... params) {
+  double residual = 0.0;
+  f(&params..., &residual);
+  return residual;
+}
+
 // Integrated autocorrelation time of a residual series (Sokal's automatic window): the
 // factor by which correlated residuals shrink the effective number of samples. The
 // covariance assumes independent residuals; sigmas are scaled by its square root.

@@ -16,23 +16,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include "../feedback/targets.h"
 #include "feedback/feedback_config.h"
+#include "record_and_calibrate.h"
 
 namespace occ::compose {
 namespace {
 
 using namespace targets;  // NOLINT: the shared run helpers and track names
 namespace fs = std::filesystem;
-
-int Shell(const std::string& command) {
-  std::cerr << "+ " << command << "\n";
-  return std::system(command.c_str());
-}
 
 // The sweep's best gain (file comment): vertex of a least-squares parabola in log kp over
 // the points within 5 % of the minimum; the arg-min if that parabola is not convex.
@@ -63,22 +58,16 @@ double SummedEdgePeaks(const RunResult& r) {
 }
 
 TEST(FeedbackCalibrationInTheSimulator, FittedGainIsNearTheSweepBestAndMeetsTheTargets) {
-  const fs::path dir = fs::temp_directory_path() / ("occ_calib_fb_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string bin = OCC_BIN_DIR;
-  const fs::path run_dir = dir / "run";
-  ASSERT_EQ(
-      Shell(bin + "/occ_launch config/graphs/sim.yaml --status-interval-s 0 --run-dir " +
-            run_dir.string() +
-            " --set FF_ENABLED=false --set FB_ENABLED=false --set DT_INPUT=OCC_WHEEL_PLAN > " +
-            (dir / "launch.log").string() + " 2>&1"),
-      0)
-      << "see " << (dir / "launch.log");
-  const fs::path out = dir / "cal" / "calibration.yaml";
-  ASSERT_EQ(Shell(bin + "/occ_calibrate --quiet " + (run_dir / "run.lcmlog").string() + " --out " +
-                  out.string()),
-            0);
+  const fs::path dir = calib::e2e::FreshDir("occ_calib_fb_");
+  // The reference track (the graph's default), 10 mm/s. The recording is deterministic
+  // (lockstep); OCC_CALIB_RECORD_SEED=N records with the simulator's seed N instead of the
+  // graph's 1 (other sensor noise and motor spread: another recording of a sibling robot;
+  // the runs below keep seed 1).
+  const char* seed = std::getenv("OCC_CALIB_RECORD_SEED");
+  const std::string sets = seed != nullptr ? std::string(" --set SEED=") + seed : "";
+  std::printf("recording seed %s\n", seed != nullptr ? seed : "1 (graph default)");
+  fs::path out;
+  ASSERT_NO_FATAL_FAILURE(calib::e2e::RecordAndCalibrate(dir, sets, &out));
   const YAML::Node fb = YAML::LoadFile(out.string())["feedback"];
   ASSERT_TRUE(fb.IsMap()) << out << " has no feedback: section";
   const double zero = fb["model"]["zero_rad_s"].as<double>();
@@ -128,6 +117,12 @@ TEST(FeedbackCalibrationInTheSimulator, FittedGainIsNearTheSweepBestAndMeetsTheT
       EXPECT_GE(PeakReduction(fffb, none, i), 0.75) << "horizontal ff+fb edge " << i;
       EXPECT_GE(FightReduction(fffb, none, i), 0.90) << "horizontal ff+fb edge " << i;
     }
+    for (const auto& [name, run] : {std::pair{"fb", &fbr}, std::pair{"ff+fb", &fffb}}) {
+      std::printf(
+          "horizontal %s: edge peak -%.1f / -%.1f %%, fight -%.1f / -%.1f %%\n", name,
+          100.0 * PeakReduction(*run, none, kConcave1), 100.0 * PeakReduction(*run, none, kApex),
+          100.0 * FightReduction(*run, none, kConcave1), 100.0 * FightReduction(*run, none, kApex));
+    }
     EXPECT_GE(AbsPeakReduction(fbr, none, kConcave2), 0.85);
     EXPECT_GE(AbsPeakReduction(fffb, none, kConcave2), 0.85);
     EXPECT_LE(std::abs(fbr.slip), 0.001);
@@ -141,14 +136,14 @@ TEST(FeedbackCalibrationInTheSimulator, FittedGainIsNearTheSweepBestAndMeetsTheT
       EXPECT_GE(PeakReduction(fbr, none, i), 0.60) << "down edge " << i;
       EXPECT_GE(PeakReduction(fffb, none, i), 0.75) << "down ff+fb edge " << i;
     }
-    for (int i : {kConcave1, kApex}) {
+    for (int i : {kConcave1, kApex, kConcave2}) {
       EXPECT_GE(FightReduction(fbr, none, i), 0.80) << "down edge " << i;
     }
-    // Third edge driving down: the configured gains reach 86 %, the fitted ones 79-81 %
-    // depending on the recording (the 80 % is missed by up to a point: calib/README.md).
-    std::printf("down, third edge: fight reduction %.1f %% with the fitted gains\n",
-                100.0 * FightReduction(fbr, none, kConcave2));
-    EXPECT_GE(FightReduction(fbr, none, kConcave2), 0.75);
+    std::printf(
+        "down: edge peak -%.1f / -%.1f / -%.1f %%, fight -%.1f / -%.1f / -%.1f %%\n",
+        100.0 * PeakReduction(fbr, none, kConcave1), 100.0 * PeakReduction(fbr, none, kApex),
+        100.0 * PeakReduction(fbr, none, kConcave2), 100.0 * FightReduction(fbr, none, kConcave1),
+        100.0 * FightReduction(fbr, none, kApex), 100.0 * FightReduction(fbr, none, kConcave2));
     EXPECT_LE(std::abs(fbr.slip), 0.001);
   }
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure: the run and its logs

@@ -11,15 +11,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <random>
 #include <string>
 
 #include "common/robot_config.h"
 #include "drivetrain/drivetrain_model.h"
+#include "record_and_calibrate.h"
 #include "sim/physics/simulator.h"
 #include "sim/physics/track.h"
 
@@ -50,15 +49,8 @@ Truth TruthOf(const sim::MotorInstance& m, const RobotConfig& robot) {
           m.viscous_nm_s_rad, m.coulomb_nm + rolling, m.rotor_inertia_kg_m2 + robot_inertia};
 }
 
-int Shell(const std::string& command) {
-  std::cerr << "+ " << command << "\n";
-  return std::system(command.c_str());
-}
-
 TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndFrictionWithinTwoPercent) {
-  const fs::path dir = fs::temp_directory_path() / ("occ_calib_sim_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = e2e::FreshDir("occ_calib_sim_");
 
   // Motor constants unlike the defaults: seeded random factors per constant.
   YAML::Node yaml = YAML::LoadFile("config/robot.yaml");
@@ -82,20 +74,13 @@ TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndFrictionWi
   }
   const RobotConfig robot = LoadRobotConfig(robot_file.string());
 
-  const std::string bin = OCC_BIN_DIR;
-  const fs::path run_dir = dir / "run";
-  ASSERT_EQ(Shell(bin + "/occ_launch config/graphs/sim.yaml --status-interval-s 0 --run-dir " +
-                  run_dir.string() + " --set SIM_ROBOT=" + robot_file.string() +
-                  " --set TRACK=sim/tracks/flat.yaml --set MISSION=config/missions/calibration.yaml"
-                  " --set DURATION_S=80 --set FF_ENABLED=false --set FB_ENABLED=false"
-                  " --set DT_INPUT=OCC_WHEEL_PLAN > " +
-                  (dir / "launch.log").string() + " 2>&1"),
-            0)
-      << "see " << (dir / "launch.log");
-  const fs::path out = dir / "cal" / "calibration.yaml";
-  ASSERT_EQ(Shell(bin + "/occ_calibrate --quiet " + (run_dir / "run.lcmlog").string() + " --out " +
-                  out.string()),
-            0);
+  fs::path out;
+  ASSERT_NO_FATAL_FAILURE(e2e::RecordAndCalibrate(
+      dir,
+      " --set SIM_ROBOT=" + robot_file.string() +
+          " --set TRACK=sim/tracks/flat.yaml --set MISSION=config/missions/calibration.yaml"
+          " --set DURATION_S=80",
+      &out));
 
   // The drivetrain manager loads the file: its torque gains are the fitted k_t's.
   const RobotConfig nominal = LoadRobotConfig("config/robot.yaml");

@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "calib/feedback_fit.h"
 #include "calib/motor_fit.h"
 #include "calib/run_data.h"
+#include "calib/solver_util.h"
 #include "common/lcm_log.h"
 #include "feedforward/feedforward_controller.h"
 #include "kinematics/configuration.h"
@@ -242,8 +244,14 @@ TEST(CalibrationFeedback, RecoversTheFightStiffnessOfASyntheticCrossing) {
   EXPECT_EQ(fit.crossings, 1u);
   std::printf("G %.2f (truth 900), residual RMS %.4f N m\n", fit.stiffness.value, fit.rms_nm);
   EXPECT_NEAR(fit.stiffness.value, 900.0, 900.0 * 1e-3);
-  EXPECT_NEAR(fit.kp_m_s_per_nm, fit.crossover_rad_s / fit.stiffness.value, 1e-12);
-  EXPECT_NEAR(fit.ki_m_s_per_nm_s, o.zero_rad_s * fit.kp_m_s_per_nm, 1e-12);
+  // The gains are rounded to three significant digits (FitFeedback): within half a unit
+  // of the third digit, at most 0.5 % of the value (a leading 1).
+  const double kp = fit.crossover_rad_s / fit.stiffness.value;
+  EXPECT_NEAR(fit.kp_m_s_per_nm, kp, 5e-3 * kp);
+  EXPECT_NEAR(fit.ki_m_s_per_nm_s, o.zero_rad_s * fit.kp_m_s_per_nm,
+              5e-3 * o.zero_rad_s * fit.kp_m_s_per_nm);
+  EXPECT_EQ(fit.kp_m_s_per_nm, std::stod(Fmt("%.3g", fit.kp_m_s_per_nm)));
+  EXPECT_EQ(fit.ki_m_s_per_nm_s, std::stod(Fmt("%.3g", fit.ki_m_s_per_nm_s)));
   EXPECT_LT(fit.rms_nm, 0.01);
 }
 
