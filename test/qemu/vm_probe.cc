@@ -410,13 +410,21 @@ int main(int argc, char** argv) {
   const int64_t last_cmd = p.last_publish_us();
   p.Wait(100);
   const bool stale = p.Bit(0, ms::kCommandStale);
-  std::vector<Event> ev = ReadEvents(events_file);
+  // The drives' own log says when each applied target 0 (their clock, not the probe's); a
+  // VM stall can delay the log's lines, not the events: wait for them up to 2 s.
+  std::vector<Event> ev;
   double worst_wd = 0.0;
-  bool all_zero = true;
-  for (int i = 0; i < 4; ++i) {
-    const int64_t tz = FirstEvent(ev, i, "target-zero", last_cmd);
-    if (tz < 0) all_zero = false;
-    worst_wd = std::max(worst_wd, (tz - last_cmd) / 1000.0);
+  bool all_zero = false;
+  for (int waited_ms = 0; !all_zero && waited_ms <= 2000; waited_ms += 50) {
+    if (waited_ms > 0) p.Wait(50);
+    ev = ReadEvents(events_file);
+    worst_wd = 0.0;
+    all_zero = true;
+    for (int i = 0; i < 4; ++i) {
+      const int64_t tz = FirstEvent(ev, i, "target-zero", last_cmd);
+      if (tz < 0) all_zero = false;
+      worst_wd = std::max(worst_wd, (tz - last_cmd) / 1000.0);
+    }
   }
   const double wd_hi = watchdog_ms + tick_ms;
   // The bridge logs when its watchdog tripped: the last command's arrival and the tick.
