@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--run-dir", run_dir, "folder for logs and the recording (default out/runs/...)");
   app.add_option("--lcm-url", lcm_url, "override the graph's LCM URL");
   app.add_option("--status-interval-s", status_s, "status table period (0 = events only)");
-  app.add_flag("--no-record", no_record, "do not run lcm-logger");
+  app.add_flag("--no-record", no_record,
+               "do not record (lcm-logger: run.lcmlog; occ_record: control.lcmlog)");
   app.add_flag("--no-isolation", no_isolation,
                "do not create a private network namespace for a simulator graph");
   app.add_flag("--allow-shared-network", allow_shared,
