@@ -34,6 +34,7 @@ struct Sample {
 };
 struct Window {
   double t_s, mean_current_a, mean_speed_rad_s, mean_shape, accel_rad_s2, mean_fight_nm;
+  double mean_smoothing_nm;
 };
 
 // The functors are the one definition of the models: the solver, the residual RMS and
@@ -42,8 +43,37 @@ ElectricalResidual ElectricalOf(const Sample& s, double inv_sigma) {
   return {s.voltage_v, s.current_a, s.speed_rad_s, inv_sigma};
 }
 MechanicalResidual MechanicalOf(const Window& w, double inv_sigma) {
-  return {w.mean_current_a, w.mean_speed_rad_s, w.mean_shape,
-          w.accel_rad_s2,   w.mean_fight_nm,    inv_sigma};
+  return {w.mean_current_a, w.mean_speed_rad_s,  w.mean_shape, w.accel_rad_s2,
+          w.mean_fight_nm,  w.mean_smoothing_nm, inv_sigma};
+}
+
+// The part of a motor's load at speed w [rad/s, motor side] that the model's sign
+// regularisations add to tau_c w / (|w| + w_s) + fight (calib/README.md, "Mechanical").
+// The effective Coulomb friction is the motor's own plus the wheel's reflected rolling
+// resistance tau_r = r mu_r N / (N_gear eta), and the latter has its own regularisation,
+// v / sqrt(v^2 + v_s^2) in the wheel's ground speed v = w r / N_gear: with tau_r from the
+// robot file, the difference of the two shapes times tau_r is known. The gear passes
+// the wheel torque tau_w with the factor (1/eta + eta)/2 + (1/eta - eta)/2 P / (|P| + P_s)
+// of its power P = tau_w w / N_gear, where the model has the sharp switch between 1/eta
+// (driving, as on flat ground) and eta: the difference, -(1/eta - eta)/2 sgn(P) P_s /
+// (|P| + P_s) times tau_w / N_gear, is known too, with tau_w = N_gear eta (tau_r's shape
+// + fight) the wheel torque the model says.
+double SmoothingLoad(const RobotConfig& robot, double speed_rad_s, double fight_nm) {
+  const double gear = robot.gear_ratio, eta = robot.gear_efficiency;
+  const double r = robot.geometry.wheel_radius_m;
+  const double normal = robot.magnet_force_n + robot.mass_kg * 9.81 / kNumWheels;
+  const double rolling_nm = robot.rolling_resistance * normal * r / (gear * eta);
+  const double v = speed_rad_s * r / gear, vs = robot.contact.rolling_smoothing_m_s;
+  const double rolling_shape = vs > 0 ? v / std::sqrt(v * v + vs * vs) : (v > 0) - (v < 0);
+  const double motor_shape =
+      speed_rad_s / (std::abs(speed_rad_s) + robot.motor.coulomb_smoothing_rad_s);
+  const double wheel_nm = gear * eta * (rolling_nm * rolling_shape + fight_nm);
+  const double power = wheel_nm * speed_rad_s / gear;
+  const double ps = robot.gear_efficiency_smoothing_w;
+  const double blend = power == 0.0 ? 0.0
+                                    : -0.5 * (1.0 / eta - eta) * std::copysign(1.0, power) * ps /
+                                          (std::abs(power) + ps);
+  return rolling_nm * (rolling_shape - motor_shape) + wheel_nm / gear * blend;
 }
 
 // The first pass's residual sigma: the robot file's current noise (0.005 A if it has none)
@@ -105,7 +135,7 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
         Window win{};
         // Trapezoid means over the window's samples; the mean of central differences is
         // the position difference over the window, up to half a tick at each end.
-        double sum_i = 0.0, sum_s = 0.0, sum_w = 0.0, sum_f = 0.0;
+        double sum_i = 0.0, sum_s = 0.0, sum_w = 0.0, sum_f = 0.0, sum_k = 0.0;
         for (int k = 0; k <= w; ++k) {
           const double weight = (k == 0 || k == w) ? 0.5 : 1.0;  // trapezoid
           const Sample& s = seg[k0 + k];
@@ -113,6 +143,7 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
           sum_w += weight * s.speed_rad_s;
           sum_f += weight * s.fight_nm;
           sum_s += weight * s.speed_rad_s / (std::abs(s.speed_rad_s) + smoothing);
+          sum_k += weight * SmoothingLoad(robot, s.speed_rad_s, s.fight_nm);
         }
         const double span = b.t_s - a.t_s;
         win.t_s = 0.5 * (a.t_s + b.t_s);
@@ -120,6 +151,7 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
         win.mean_shape = sum_s / w;
         win.mean_speed_rad_s = sum_w / w;
         win.mean_fight_nm = sum_f / w;
+        win.mean_smoothing_nm = sum_k / w;
         win.accel_rad_s2 = (b.speed_rad_s - a.speed_rad_s) / span;
         if (std::abs(win.accel_rad_s2) > o.max_accel_rad_s2) continue;
         windows->push_back(win);

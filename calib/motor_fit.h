@@ -4,7 +4,8 @@
 //   motor_state_t ticks --> per motor: samples (V, i, w from central position differences)
 //   and 50 ms windows on one side of zero speed (mean i, mean w, acceleration)
 //   --> one Ceres problem per motor: electrical residuals  i - (V - k_e w) / R
-//                                    mechanical residuals  i - (J a + b w + tau_c s(w)) / k_t
+//                                    mechanical residuals  i - (J a + b w + tau_c s(w)
+//                                                           + known loads) / k_t
 //   --> estimates with standard deviations (covariance), residual RMS, predictions
 #pragma once
 
@@ -100,11 +101,14 @@ struct ElectricalResidual {
 struct MechanicalResidual {
   double mean_current_a, mean_speed_rad_s, mean_coulomb_shape, accel_rad_s2;
   double fight_nm;  // known load from the other wheels' springs [N m]
+  // Known load from the regularisations (calib/README.md, "Mechanical"): the rolling
+  // resistance's own sign shape instead of the motor's, and the gear's power blend [N m].
+  double smoothing_nm;
   double inv_sigma_a;
   template <class T>
   bool operator()(const T* kt_mv, const T* b_u, const T* tc_m, const T* j_7, T* residual) const {
     const T torque = j_7[0] * 1e-7 * T(accel_rad_s2) + b_u[0] * 1e-6 * T(mean_speed_rad_s) +
-                     tc_m[0] * 1e-3 * T(mean_coulomb_shape) + T(fight_nm);
+                     tc_m[0] * 1e-3 * T(mean_coulomb_shape) + T(fight_nm) + T(smoothing_nm);
     residual[0] = (T(mean_current_a) - torque / (kt_mv[0] * 1e-3)) * inv_sigma_a;
     return true;
   }

@@ -1,12 +1,11 @@
 // End to end: a robot file with motor constants unlike the defaults (random, seeded), the
 // calibration mission recorded in the simulator through the launcher's sim graph, then
 // occ_calibrate. Resistance, back-EMF, torque constant and the (effective) viscous and
-// Coulomb friction must be within 2 % of the simulated motor's, and the standard
-// deviations of all but the Coulomb friction must cover their errors (3 sigma). The
-// Coulomb friction's error is systematic (+0.2 ... +0.6 %, beyond its sigma in other
-// draws) and the inertia is not fitted by default: printed, not asserted
-// (calib/README.md, "Known gaps"). The truth comes from the simulator's own drawn motors
-// and the model's equations (effective friction and inertia at the motor).
+// Coulomb friction must be within 2 % of the simulated motor's, and their standard
+// deviations must cover their errors (3 sigma). The inertia is not fitted by default:
+// printed, not asserted (calib/README.md, "Known gaps"). The truth comes from the
+// simulator's own drawn motors and the model's equations (effective friction and inertia
+// at the motor).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -35,10 +34,13 @@ struct Truth {
 // steady speed w on flat ground the simulator's motor carries
 //   k_t i = b w + tau_c s(w) + (r mu_r N_mean + k (delta_i - delta_mean)) / (N eta)
 // with the spring wind-ups delta (the fit's fight term, from the encoders): no reflected
-// term is proportional to w, so the viscous friction is the motor's own. What the model
-// leaves out is small and not viscous-like: the gear's power blend takes about
-// (1/eta - eta)/2 * P_s / w off the load (3 uN m at 150 rad/s), the rolling resistance's
-// sign regularisation 0.2 % of it at 150 rad/s.
+// term is proportional to w, so the viscous friction is the motor's own. The effective
+// Coulomb friction is the constant the sign functions multiply far from zero speed; the
+// simulator regularises its two parts differently near zero (the motor's as
+// w / (|w| + w_s), the rolling resistance's as v / sqrt(v^2 + v_s^2) in ground speed) and
+// its gear's power blend takes about (1/eta - eta)/2 * P_s / w off the load: the fit
+// models both as known loads from the robot file (calib/README.md, "Mechanical"), so
+// they are not part of the truth.
 Truth TruthOf(const sim::MotorInstance& m, const RobotConfig& robot) {
   const double gear = robot.gear_ratio, r = robot.geometry.wheel_radius_m;
   const double normal = robot.magnet_force_n + robot.mass_kg * 9.81 / kNumWheels;
@@ -104,7 +106,7 @@ TEST(CalibrationInTheSimulator, FitsResistanceBackEmfTorqueConstantAndFrictionWi
     const Expected expected[] = {{"resistance_ohm", t.r, true, true},
                                  {"back_emf_v_s_rad", t.ke, true, true},
                                  {"torque_constant_nm_a", t.kt, true, true},
-                                 {"coulomb_friction_nm", t.tc, true, false},
+                                 {"coulomb_friction_nm", t.tc, true, true},
                                  {"viscous_friction_nm_s_rad", t.b, true, true},
                                  {"inertia_kg_m2", t.j, false, false}};
     EXPECT_NEAR(model.motors[i].torque_gain_nm_a,

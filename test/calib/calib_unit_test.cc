@@ -68,7 +68,7 @@ TEST(CalibrationResiduals, MechanicalJacobianMatchesNumericDifferentiation) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
     ceres::AutoDiffCostFunction<MechanicalResidual, 1, 1, 1, 1, 1> cost(new MechanicalResidual{
-        0.1 * u(rng), 800.0 * u(rng), u(rng), 900.0 * u(rng), 1e-4 * u(rng), 700.0});
+        0.1 * u(rng), 800.0 * u(rng), u(rng), 900.0 * u(rng), 1e-4 * u(rng), 1e-5 * u(rng), 700.0});
     ExpectJacobianMatchesNumeric(
         cost, {{13.4 + u(rng)}, {1.0 + 0.5 * u(rng)}, {1.1 + 0.5 * u(rng)}, {4.0 + u(rng)}});
   }
@@ -91,8 +91,9 @@ TEST(CalibrationResiduals, VanishAtTheModelsTruth) {
   double res = 1.0;
   e(&r_p, &ke_p, &res);
   EXPECT_NEAR(res, 0.0, 1e-12);
-  const double b = 1e-6, tc = 1.1e-3, j = 4e-7, a = 800.0, fight = 2e-5;
-  const MechanicalResidual m{(j * a + b * w + tc * 0.99 + fight) / ke, w, 0.99, a, fight, 1.0};
+  const double b = 1e-6, tc = 1.1e-3, j = 4e-7, a = 800.0, fight = 2e-5, smoothing = 3e-6;
+  const MechanicalResidual m{
+      (j * a + b * w + tc * 0.99 + fight + smoothing) / ke, w, 0.99, a, fight, smoothing, 1.0};
   const double b_p = b * 1e6, tc_p = tc * 1e3, j_p = j * 1e7;
   m(&ke_p, &b_p, &tc_p, &j_p, &res);
   EXPECT_NEAR(res, 0.0, 1e-12);
