@@ -90,7 +90,8 @@ std::string CalibrationYaml(const CalibrationInputs& in, const RobotConfig& nomi
     y << "    residual_rms_a: {electrical: " << Num(m.electrical_rms_a)
       << ", mechanical: " << Num(m.mechanical_rms_a) << "}\n";
     y << "    data: {electrical_samples: " << m.electrical_samples
-      << ", mechanical_windows: " << m.mechanical_windows << ", steady_ticks: " << m.steady_ticks
+      << ", mechanical_windows: " << m.mechanical_windows
+      << ", supply_limited_windows: " << m.supply_windows << ", steady_ticks: " << m.steady_ticks
       << ", ramp_ticks: " << m.ramp_ticks << ", step_ticks: " << m.step_ticks << "}\n";
   }
   return y.str();
@@ -146,7 +147,8 @@ std::string ReportMarkdown(const CalibrationInputs& in, const MotorFitResult* mo
       << " | | 60/(2π k_e) |\n\n";
     r << "Data: " << m.electrical_samples << " electrical samples, " << m.mechanical_windows
       << " mechanical windows (" << m.steady_ticks << " steady, " << m.ramp_ticks << " ramp, "
-      << m.step_ticks << " step ticks). Residual RMS: " << Num(m.electrical_rms_a * 1e3)
+      << m.step_ticks << " step ticks; " << m.supply_windows
+      << " windows at the supply limit left out). Residual RMS: " << Num(m.electrical_rms_a * 1e3)
       << " mA electrical, " << Num(m.mechanical_rms_a * 1e3) << " mA mechanical; " << m.iterations
       << " solver iterations, " << Num(m.solve_s) << " s.\n\n";
   }

@@ -30,7 +30,8 @@ constexpr double kRampAccelRadS2 = 400.0;
 
 struct Sample {
   double t_s, voltage_v, current_a, speed_rad_s;
-  double fight_nm;  // load from the other wheels through the springs (README), motor side
+  double fight_nm;   // load from the other wheels through the springs (README), motor side
+  bool near_supply;  // the drive's output within the supply margin (SupplyMargin)
 };
 struct Window {
   double t_s, mean_current_a, mean_speed_rad_s, mean_shape, accel_rad_s2, mean_fight_nm;
@@ -83,6 +84,19 @@ double WindowNoise(const RobotConfig& nominal, int ticks) {
   return noise / std::sqrt(double(std::max(1, ticks)));
 }
 
+// How close to the supply a recorded drive output may come before the drive is taken to
+// have clipped (calib/README.md, "Excitation rules"). The log holds the output of one of
+// the drive's control steps per tick (2 kHz against 500 Hz); between its steps the PI
+// output moves by kp times the change of its speed estimate, which the encoder quantises
+// to one count per control period, q = 2 pi rate / counts (6.1 rad/s with the defaults).
+// kp q (0.31 V) is the most one count moves the proportional term even unfiltered, above
+// the 0.1 V the recorded output moves between ticks below the supply: a tick further than
+// that from the supply had no clipped control step.
+double SupplyMargin(const RobotConfig& robot) {
+  const DriveControllerParams& c = robot.controller;
+  return c.kp_v_s_rad * 2.0 * kPi * c.rate_hz / robot.encoder_counts_per_rev;
+}
+
 bool Usable(const occ::motor_state_t& m, int i) {
   const int32_t bad = motor_status::kFault | motor_status::kHeartbeatLost | motor_status::kNoData |
                       motor_status::kNotReady | motor_status::kBusError;
@@ -95,7 +109,9 @@ bool Usable(const occ::motor_state_t& m, int i) {
 // difference); a window needs W + 1 consecutive samples on one side of zero, above the
 // minimum speed.
 void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
-             const RobotConfig& robot, std::vector<Sample>* samples, std::vector<Window>* windows) {
+             const RobotConfig& robot, std::vector<Sample>* samples, std::vector<Window>* windows,
+             size_t* supply_windows) {
+  const double supply_limit_v = robot.controller.supply_voltage_v - SupplyMargin(robot);
   const double smoothing = robot.motor.coulomb_smoothing_rad_s;
   const double gear = robot.gear_ratio;
   // Motor-side torque per wheel radian of wind-up difference.
@@ -132,6 +148,11 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
                std::isfinite(seg[k0 + k].fight_nm);
         }
         if (!ok) continue;
+        // At the supply the drive no longer follows its target: the wheels wind up against
+        // each other beyond what the springs' model of the fight holds (README, "Excitation
+        // rules"). Counted among the otherwise usable windows.
+        bool near_supply = false;
+        for (int k = 0; k <= w; ++k) near_supply = near_supply || seg[k0 + k].near_supply;
         Window win{};
         // Trapezoid means over the window's samples; the mean of central differences is
         // the position difference over the window, up to half a tick at each end.
@@ -154,6 +175,10 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
         win.mean_smoothing_nm = sum_k / w;
         win.accel_rad_s2 = (b.speed_rad_s - a.speed_rad_s) / span;
         if (std::abs(win.accel_rad_s2) > o.max_accel_rad_s2) continue;
+        if (near_supply) {
+          ++*supply_windows;
+          continue;
+        }
         windows->push_back(win);
       }
       seg.clear();
@@ -177,7 +202,8 @@ void Extract(const std::vector<RunData>& runs, int i, const MotorFitOptions& o,
       const double fight =
           robot.motor_sign[i] * fight_gain * WindupBeyondBodyMotion(robot, travel, i);
       seg.push_back({m[k].utime * 1e-6, m[k].voltage_v[i], m[k].current_a[i],
-                     (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt, fight});
+                     (m[k + 1].position_rad[i] - m[k - 1].position_rad[i]) / dt, fight,
+                     std::abs(m[k].voltage_v[i]) >= supply_limit_v});
     }
     flush();
   }
@@ -194,7 +220,7 @@ double StdDev(const std::vector<Sample>& s, double Sample::*field) {
 }
 
 MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector<Window>& windows,
-                const RobotConfig& nominal, const MotorFitOptions& o,
+                size_t supply_windows, const RobotConfig& nominal, const MotorFitOptions& o,
                 std::vector<ElectricalRow>* erows, std::vector<MechanicalRow>* mrows) {
   const auto start = std::chrono::steady_clock::now();
   MotorFit fit;
@@ -240,6 +266,7 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
   for (size_t k = 0; k < all_samples.size(); k += stride) samples.push_back(all_samples[k]);
   fit.electrical_samples = samples.size();
   fit.mechanical_windows = windows.size();
+  fit.supply_windows = supply_windows;
   for (const Window& w : windows) {
     const double a = std::abs(w.accel_rad_s2);
     size_t& bucket = a < kSteadyAccelRadS2 ? fit.steady_ticks
@@ -280,13 +307,21 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
     fit.resistance.note = Fmt("not fitted: current standard deviation %.4f A, needs >= %.3f A",
                               current_std, kMinCurrentStdA);
   }
+  const double supply_margin_v = SupplyMargin(nominal);
+  const std::string supply_note =
+      supply_windows == 0
+          ? std::string()
+          : Fmt("%.0f windows at the supply limit left out (drive output within %.2f V of the ",
+                double(supply_windows), supply_margin_v) +
+                Fmt("%.1f V supply)", nominal.controller.supply_voltage_v);
   if (!fit_friction) {
     const std::string why =
         !fit_ke
             ? std::string("not fitted: needs k_e (torque = k_t i, k_t = k_e)")
             : Fmt("not fitted: %.0f windows above the minimum speed spanning %.0f rad/s; needs "
                   ">= 20 windows over >= 200 rad/s (one speed cannot split viscous from Coulomb)",
-                  double(windows.size()), window_span);
+                  double(windows.size()), window_span) +
+                  (supply_note.empty() ? "" : "; " + supply_note);
     fit.viscous.note = fit.coulomb.note = why;
   }
   if (!o.fit_inertia) {
@@ -417,6 +452,10 @@ MotorFit FitOne(int i, const std::vector<Sample>& all_samples, const std::vector
     fit.coulomb.note =
         "effective at the motor: motor and gear friction plus the wheels' rolling "
         "resistance on flat ground";
+    if (!supply_note.empty()) {
+      fit.viscous.note = supply_note;
+      fit.coulomb.note += "; " + supply_note;
+    }
   }
   if (fit_j)
     fit.inertia.note = "effective at the motor: rotor plus the robot's mass share through the gear";
@@ -477,13 +516,15 @@ MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& no
       try {
         std::vector<Sample> samples;
         std::vector<Window> windows;
-        Extract(runs, i, options, nominal, &samples, &windows);
+        size_t supply_windows = 0;
+        Extract(runs, i, options, nominal, &samples, &windows, &supply_windows);
         if (samples.empty()) {
           errors[i] = std::string("motor ") + kNames[i] +
                       ": no usable ticks (drive enabled, no fault, consecutive seqs) in any log";
           return;
         }
-        result.motors[i] = FitOne(i, samples, windows, nominal, options, &erows[i], &mrows[i]);
+        result.motors[i] =
+            FitOne(i, samples, windows, supply_windows, nominal, options, &erows[i], &mrows[i]);
       } catch (const std::exception& e) {
         errors[i] = std::string("motor ") + kNames[i] + ": " + e.what();
       }

@@ -45,6 +45,9 @@ struct MotorFit {
   Estimate resistance, back_emf, torque_constant, viscous, coulomb, inertia, inductance;
   double k_rpm_per_v = 0.0, k_rpm_sigma = 0.0;  // 60 / (2 pi k_e), the thesis' speed constant
   size_t electrical_samples = 0, mechanical_windows = 0;
+  // Mechanical windows left out because the drive's output came within the supply margin
+  // (calib/README.md, "Excitation rules"); not in mechanical_windows.
+  size_t supply_windows = 0;
   double electrical_rms_a = 0.0, mechanical_rms_a = 0.0;  // residual RMS after the fit
   int iterations = 0;
   double solve_s = 0.0;

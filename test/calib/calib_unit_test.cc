@@ -174,6 +174,29 @@ TEST(CalibrationExcitation, VaryingSpeedFitsTheElectricalModelExactly) {
   fs::remove(log);
 }
 
+// The varying-speed log's drive output reaches 9.9 V. Against the 12 V supply no window is
+// near it; against a 1.7 V supply every window above the minimum speed (|V| >= 1.48 V there)
+// is within the margin: the friction is not fitted, and the note says why.
+TEST(CalibrationExcitation, WindowsAtTheSupplyLimitAreLeftOutAndCounted) {
+  const fs::path log = WriteLog("occ_calib_supply", false);
+  MotorFitOptions o;
+  o.progress = false;
+  const RunData run = ReadRun(log.string(), {});
+  const MotorFit free = FitMotors({run}, RobotConfig{}, o).motors[0];
+  EXPECT_EQ(free.supply_windows, 0u);
+  EXPECT_GT(free.mechanical_windows, 0u);
+  RobotConfig low;
+  low.controller.supply_voltage_v = 1.7;
+  const MotorFit limited = FitMotors({run}, low, o).motors[0];
+  EXPECT_EQ(limited.supply_windows, free.mechanical_windows);
+  EXPECT_EQ(limited.mechanical_windows, 0u);
+  EXPECT_TRUE(limited.back_emf.fitted) << limited.back_emf.note;  // electrical samples kept
+  EXPECT_FALSE(limited.viscous.fitted);
+  EXPECT_NE(limited.viscous.note.find("windows at the supply limit left out"), std::string::npos)
+      << limited.viscous.note;
+  fs::remove(log);
+}
+
 // A crossing of a concave 135° edge at 10 mm/s whose wheels follow the profile exactly
 // plus a wind-up of their springs (stiffness g * r at the wheel): encoder angle = profile
 // angle + wind-up, torque = spring torque + the rotor's acceleration torque. The wind-up
