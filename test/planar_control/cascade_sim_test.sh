@@ -39,7 +39,11 @@ case "$scenario" in
     mission=$out/long_straight.yaml
     printf 'segments:\n  - {linear_speed_m_s: 0.02, duration_s: 60}\n  - {duration_s: 1}\n' \
       >"$mission"
-    duration=4.0 ;;
+    # The lockstep run goes ~6x faster than real time and the kill below polls the probe's
+    # recording: on a busy machine it lands seconds of sim time after 1.5 s, so the run
+    # leaves room for the stale timeout and the stop after a late kill.
+    duration=4.0
+    [ "$scenario" = teleop_dies ] && duration=10.0 ;;
   *) echo "unknown scenario $scenario" >&2; exit 2 ;;
 esac
 

@@ -101,6 +101,10 @@ def check_teleop_dies(d):
     plan = load(f"{d}/plan.csv")
     truth = load(f"{d}/truth.csv")
     last_cmd = max(r["utime"] for r in teleop)  # tick-clock stamps (--clock ticks)
+    end = max(r["utime"] for r in truth)
+    if end - last_cmd < 1e6 * (TELEOP_TIMEOUT_S + 0.5):
+        fail(f"the teleop outlived the run (last command {(end - last_cmd) / 1e6:.3f} s before "
+             f"its end): killed too late to judge the stop")
     # Planar control stamps arrival with the newest tick, in lockstep the tick the last
     # command answers. The stop ramp ends by the stale timeout: it starts once the command's
     # age plus the ramp time from the current speed reaches the timeout.
