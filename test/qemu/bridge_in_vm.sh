@@ -85,6 +85,12 @@ cpu_s() { awk '{printf "%.1f", ($14 + $15) / 100}' "/proc/$1/stat" 2>/dev/null; 
 since() { awk -v a="$1" '{printf "%.1f", $1 - a}' /proc/uptime; }
 mission=test/qemu/vm_mission.yaml
 mission_text=$(cat "$mission")
+# Planar control stops a teleop that went quiet (teleop_timeout_s, 0.5 s after its last
+# command) by disabling the drives; the observer records until 0.3 s after occ_teleop has
+# exited, which a crawling VM stretches past that point. The stage's planar control gets a
+# 2 s timeout (the VM's /tmp is a tmpfs), so the drives are judged while they are commanded.
+sed 's/^teleop_timeout_s: .*/teleop_timeout_s: 2.0/' config/planar_control.yaml \
+  >/tmp/planar_control.yaml
 set --  # the observer's --resident list: the nodes' binaries and their libraries
 for node in occ_teleop occ_planar_control occ_drivetrain; do
   set -- "$@" --resident "$bin/$node"
@@ -118,7 +124,7 @@ for rate in $cascade_rates; do
   ( (rt 33 "$bin/occ_teleop" --source mission --mission /tmp/mission.fifo --clock wall \
       --config config/teleop.yaml >/tmp/teleop.log 2>&1) &
     echo $! >/tmp/teleop.pid; wait $!; echo $? >/tmp/mission.done ) &
-  rt 34 "$bin/occ_planar_control" --robot config/robot.yaml --config config/planar_control.yaml \
+  rt 34 "$bin/occ_planar_control" --robot config/robot.yaml --config /tmp/planar_control.yaml \
     >/tmp/planar.log 2>&1 &
   planar=$!
   rt 35 "$bin/occ_drivetrain" --robot config/robot.yaml --config config/drivetrain.yaml \
