@@ -41,9 +41,8 @@ case "$scenario" in
       >"$mission"
     # The lockstep run goes ~6x faster than real time and the kill below polls the probe's
     # recording: on a busy machine it lands seconds of sim time after 1.5 s, so the run
-    # leaves room for the stale timeout and the stop after a late kill.
-    duration=4.0
-    [ "$scenario" = teleop_dies ] && duration=10.0 ;;
+    # leaves room for what each check judges after a late kill (the stop, the hold).
+    duration=10.0 ;;
   *) echo "unknown scenario $scenario" >&2; exit 2 ;;
 esac
 
