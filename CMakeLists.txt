@@ -11,7 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(OCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OCC_BUILD_TESTS "Build the tests" ON)
 
-# LCM comes from the pinned PyPI wheel inside the checkout's venv (DESIGN.md §4).
+# LCM comes from the pinned PyPI wheel inside the checkout's venv (docs/DESIGN.md §4).
 # Debian's liblcm has the same SONAME and a cross-talk bug: never link it.
 set(OCC_VENV "${CMAKE_CURRENT_SOURCE_DIR}/.venv" CACHE PATH "Python venv holding lcm==1.5.3")
 file(GLOB OCC_LCM_PREFIX "${OCC_VENV}/lib/python3*/site-packages")

@@ -1,4 +1,4 @@
-// occ_bench_calibrate: calibration time of a long log (DESIGN.md §7, issue: a 10-minute,
+// occ_bench_calibrate: calibration time of a long log (docs/DESIGN.md §7, issue: a 10-minute,
 // 4-motor, 500 Hz log in <= 5 s). The log is made here: the simulator on the flat track
 // driven through the calibration mission's speed profile (ramps and steps, both ways),
 // repeated; its motor ticks are written as OCC_MOTOR_STATE to an LCM log, read back and

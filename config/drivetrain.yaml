@@ -9,7 +9,7 @@ max_speed_m_s: 0.10
 # rating can accelerate (7.5 kg * 0.5 m/s^2 / 4 wheels * 0.03 m = 0.03 N m per wheel).
 max_accel_m_s2: 0.5
 # Reaches full acceleration in 10 ms: smooths the steps of the speed ratio at concave
-# kinks over ~10 ms (DESIGN.md §6) without lagging the feedforward.
+# kinks over ~10 ms (docs/DESIGN.md §6) without lagging the feedforward.
 max_jerk_m_s3: 50.0
 # No set-point for 20 ms of tick time -> hold zero speed (10 ticks at 500 Hz).
 setpoint_timeout_s: 0.020

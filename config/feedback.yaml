@@ -16,4 +16,4 @@ default:
   max_slowdown: 1.15         # follower >= (1 - this) * lead: to rest (apex: q_m -> 0) and, to unwind
                              # a spring wound while it stood, backwards at <= 15 % of the lead speed
   max_rate_m_s2: 0.5         # rate limit of the correction (the drivetrain's acceleration limit)
-  filter_hz: 20.0            # low-pass of the compensated torques (DESIGN.md §6)
+  filter_hz: 20.0            # low-pass of the compensated torques (docs/DESIGN.md §6)

@@ -9,7 +9,7 @@ cam:
   max_fraction: 0.2      # |correction| <= 20 % of the planned speed
 smoothing:
   # q_m steps at concave kinks (e.g. 1 -> 0.375 at a 90° edge): blend over ~10 ms, or the
-  # step shows up as a current spike (DESIGN.md §6). 0 disables.
+  # step shows up as a current spike (docs/DESIGN.md §6). 0 disables.
   duration_ms: 10
   step_threshold: 0.02   # per-tick change of a normalised set-point that counts as a step
 limits:

@@ -1,5 +1,5 @@
 # Motor bridge: LCM <-> CANopen CiA 402 (cyclic synchronous velocity) for the four
-# wheel drives (DESIGN.md §5). Loaded by occ_motor_bridge and occ_can_emulator.
+# wheel drives (docs/DESIGN.md §5). Loaded by occ_motor_bridge and occ_can_emulator.
 interface: can0
 virtual_bus: false        # true for vcan: skips bitrate, restart-ms and state calls
 bitrate_bit_s: 1000000

@@ -11,7 +11,7 @@ max_angular_speed_rad_s: 1.0
 max_wheel_speed_m_s: 0.10
 
 # Ramps of the commanded body speeds. 0.1 m/s^2 reaches the thesis' 20 mm/s in 0.2 s;
-# a smooth start keeps the drivetrain from winding up (DESIGN.md §6).
+# a smooth start keeps the drivetrain from winding up (docs/DESIGN.md §6).
 linear_accel_m_s2: 0.10
 angular_accel_rad_s2: 1.0
 

@@ -1,5 +1,5 @@
 # The robot: four-wheel skid-steered magnetic-wheel crawler of the ETH thesis
-# "Obstacle climbing control" (shared/reference). Values marked [thesis] come from it
+# "Obstacle climbing control" (F. Berlinger, ETH Zurich, 2013). Values marked [thesis] come from it
 # (Table 2.1, §2.2, §4.1); the motor constants are not in the thesis: they are chosen
 # to fit its numbers (reasoning beside each) and are the unknowns that ./occ calibrate fits.
 # SI units everywhere.
@@ -18,7 +18,7 @@ magnet_force_n: 400.0       # [thesis] magnet force per wheel
 wheel_torque_rating_nm: 4.0 # [thesis] wheel torque <= 4 N m (traction <= 133 N)
 friction_coefficient: 0.5   # steel on steel, dry: traction saturates at mu*N (0.5*400 N = 200 N > 133 N)
 # [thesis] gives a rolling counter-force <= 0.1 (steel on steel) as an upper bound. The
-# convex apex multiplies the torque rolling resistance needs (DESIGN.md §6): at 0.05 the
+# convex apex multiplies the torque rolling resistance needs (docs/DESIGN.md §6): at 0.05 the
 # 4 N m rating stalls the robot there, yet the thesis' robot crossed it, so the real value
 # must be well below the bound; 0.01 (hard steel wheels on plate) lets it cross.
 rolling_resistance: 0.01

@@ -10,7 +10,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
 import occlog  # noqa: E402
 
-MAX_UNMATCHED_FRACTION = 0.01  # recorder drops (DESIGN.md: the recorder hears every channel)
+MAX_UNMATCHED_FRACTION = 0.01  # recorder drops (docs/DESIGN.md: the recorder hears every channel)
 
 
 def commands(path, build_dir):

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs a command inside a private network namespace whose only interface is lo, with
-# multicast enabled and routed on lo (DESIGN.md §4). LCM udpm traffic of the command
+# multicast enabled and routed on lo (docs/DESIGN.md §4). LCM udpm traffic of the command
 # can never reach a real LAN. Needs root (CI and this machine run as root).
 # Usage: test/netns_run.sh CMD [ARGS...]
 set -euo pipefail

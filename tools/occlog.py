@@ -6,7 +6,7 @@ the C++ headers); `import_types(build_dir)` puts them on sys.path.
 import sys
 from pathlib import Path
 
-# Channel -> type name (DESIGN.md §3); one definition for every tool.
+# Channel -> type name (docs/DESIGN.md §3); one definition for every tool.
 CHANNEL_TYPES = {
     "OCC_TELEOP": "teleop_t",
     "OCC_OBSTACLE": "obstacle_t",

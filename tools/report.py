@@ -2,7 +2,7 @@
 """occ report: plots and summary tables from recorded simulator runs.
 
 For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlog):
-  - the DESIGN.md §8 measures, computed by occ_measure (the same C++ code the tests use);
+  - the docs/DESIGN.md §8 measures, computed by occ_measure (the same C++ code the tests use);
   - torques.png: wheel torques of the four motors over time, edge windows shaded
     (like the thesis' Figures D.5-D.7), with the simulator's spring torques beside them;
   - ratio.png: measured rear/front wheel speed ratio over the leading wheel's travel,
@@ -143,7 +143,7 @@ def fmt(v, spec="{:.2f}"):
 
 def markdown(summary):
     lines = ["# OCC run summary", "",
-             f"Reductions are against the run `{summary['baseline']}` (DESIGN.md §8).", "",
+             f"Reductions are against the run `{summary['baseline']}` (docs/DESIGN.md §8).", "",
              "| run | edge | peak [N m] | abs peak [N m] | reduction | fight [N m] | fight red. "
              "| common [N m] | spring peak [N m] |",
              "|---|---|---|---|---|---|---|---|---|"]

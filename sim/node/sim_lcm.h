@@ -1,4 +1,4 @@
-// LCM conversion of the simulator's readings, ground truth and commands (STYLE.md 3).
+// LCM conversion of the simulator's readings, ground truth and commands (docs/STYLE.md 3).
 #pragma once
 
 #include <array>

@@ -45,7 +45,7 @@ double FrontMinusRear(const std::array<double, 4>& x) {
 // angle (both relative to the body), and the rest, creep and slip at the contact.
 // Printed front minus rear at the tick of the reported fight's maximum in the window and
 // at the window's start (what the edge inherits), with the spring fight (k/N) N delta / 2
-// it makes (DESIGN.md §8's fight of the spring torques, before the baseline median).
+// it makes (docs/DESIGN.md §8's fight of the spring torques, before the baseline median).
 void PrintWindUp(const occ::RobotConfig& robot, const occ::sim::RunResult& run,
                  const occ::sim::EdgeMeasures& edge) {
   const double n = robot.gear_ratio, r = robot.geometry.wheel_radius_m;
@@ -106,7 +106,7 @@ void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Simulator benchmark and open-loop run (DESIGN.md §7, §8)"};
+  CLI::App app{"Simulator benchmark and open-loop run (docs/DESIGN.md §7, §8)"};
   std::string track_file = "sim/tracks/reference.yaml", robot_file = "config/robot.yaml";
   std::string drive = "equal", csv;
   double rate_hz = 1000.0, substep_s = 0.0005, speed = 0.0;
@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
                 run.sim_s / run.wall_s,
                 run.finished ? "finished" : (run.stalled ? "STALLED" : "time limit"));
     const auto edges = occ::sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
-    // The same measures on the ground-truth spring torques (DESIGN.md §8: beside the
+    // The same measures on the ground-truth spring torques (docs/DESIGN.md §8: beside the
     // reported torque): what the drivetrain really carries, without the current-based
     // reading's efficiency, friction and rotor terms.
     std::vector<occ::sim::MeasureSample> springs = run.samples;

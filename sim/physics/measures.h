@@ -1,4 +1,4 @@
-// The measures of DESIGN.md §8 from recorded per-tick samples, so that tests, reports
+// The measures of docs/DESIGN.md §8 from recorded per-tick samples, so that tests, reports
 // and the demo compute them one way. Input is what a log holds (wheel torques from the
 // motor controllers, leading/trailing wheel-centre arc length from ground truth or an
 // estimate), never simulator internals.
@@ -38,7 +38,7 @@ struct EdgeMeasures {
   double common_nm = 0.0;      // that minus its baseline median
 };
 
-// Edge window, edge peak and front/rear fight (DESIGN.md §8). Empty if the samples do
+// Edge window, edge peak and front/rear fight (docs/DESIGN.md §8). Empty if the samples do
 // not cover the window and its 50 mm baseline.
 std::optional<EdgeMeasures> MeasureEdge(const std::vector<MeasureSample>& samples,
                                         const EdgeFeature& edge);
@@ -46,7 +46,7 @@ std::optional<EdgeMeasures> MeasureEdge(const std::vector<MeasureSample>& sample
 // 1 - controlled / uncontrolled (both edge peaks or both fights).
 double Reduction(double controlled, double uncontrolled);
 
-// The common-mode part of an edge peak (DESIGN.md §6) is EdgeMeasures::common_nm: the
+// The common-mode part of an edge peak (docs/DESIGN.md §6) is EdgeMeasures::common_nm: the
 // edge-peak measure of the mean wheel torque c = (front + rear) / 2 (both sides). Per side
 // and tick, with f = (front - rear) / 2 the fight, max(|front|, |rear|) = |c| + |f|: a speed
 // ratio moves f; c is the load the edge adds when the pairs share it equally

@@ -208,7 +208,7 @@ const char* TorqueTermName(int term) {
 // tau_s eta_i / N while it is back-driven, blended over P_s (gear_efficiency_smoothing_w).
 // The massless wheel adds no inertia, and the current's fast transient is part of I, so
 // this is the whole torque balance. The drivetrain reads tau = I k_t N eta with the
-// nominal k_t and eta (WheelTorqueFromCurrent, DESIGN.md §8); solving for I:
+// nominal k_t and eta (WheelTorqueFromCurrent, docs/DESIGN.md §8); solving for I:
 //   tau = g_i [eps_i tau_s + N f_i(omega) + N J_i omega'],   g_i = eta k_t / k_t,i.
 // The partial sums, in order:
 //   spring                tau_s

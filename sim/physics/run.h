@@ -12,7 +12,7 @@
 
 namespace occ::sim {
 
-// Wheel torque as the drivetrain computes it from a motor-state current (DESIGN.md §8):
+// Wheel torque as the drivetrain computes it from a motor-state current (docs/DESIGN.md §8):
 // current x k_t x gear ratio x efficiency (nominal values), positive = forward.
 double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double current_a);
 
@@ -22,7 +22,7 @@ std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double spe
 // Motor targets that follow the geometry exactly at the simulator's true position
 // (ground truth, predicted to the middle of the coming tick): each motor's encoder rate
 // dpsi_i/dsigma = (ds_i/dsigma)/r + dtheta/dsigma, scaled so that the faster pair turns at
-// speed_m_s / r (DESIGN.md §2: the faster pair leads). The ratio is q_m.
+// speed_m_s / r (docs/DESIGN.md §2: the faster pair leads). The ratio is q_m.
 std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double speed_m_s);
 
 // q_m followed in position (ground truth, a validation reference, not a controller).

@@ -1,5 +1,5 @@
 // Physics of the magnetic-wheel robot on a plate profile, behind the same readings the
-// motor bridge publishes (DESIGN.md §6). No LCM inside: tests and the CAN drive emulator
+// motor bridge publishes (docs/DESIGN.md §6). No LCM inside: tests and the CAN drive emulator
 // step it directly.
 //
 //   motor targets (motor side, motor sign) --> 4 drive controllers (PI, own rate,

@@ -3,7 +3,7 @@
 spec: triangle
 slope_deg: 180           # overhead
 # Front centre starts 150 mm before the first kink: 80 mm to settle, then the 50 mm
-# baseline and the 20 mm margin of the first edge window (DESIGN.md §8).
+# baseline and the 20 mm margin of the first edge window (docs/DESIGN.md §8).
 start_s_m: -0.150
 end_s_m: 0.520          # rear centre 100 mm past the last kink (at s = 0.417 m)
 drive_speed_m_s: 0.010  # the thesis' test speed class

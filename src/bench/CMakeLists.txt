@@ -1,4 +1,4 @@
-# Benchmarks of DESIGN.md 7 (README.md): ./occ bench.
+# Benchmarks of docs/DESIGN.md 7 (README.md): ./occ bench.
 occ_library(occ_bench_lib SOURCES stats.cc children.cc pipeline.cc in_process.cc report.cc
             DEPS occ_compose occ_launcher occ_kinematics occ_sim_physics occ_common)
 occ_executable(occ_bench SOURCES main.cc DEPS occ_bench_lib CLI11::CLI11)

@@ -1,4 +1,4 @@
-// The benchmark's single-process figures (DESIGN.md §7): the stages composed in one
+// The benchmark's single-process figures (docs/DESIGN.md §7): the stages composed in one
 // process, the simulator's physics, the kinematics table build, and the lockstep graph
 // run by occ_launch as a multiple of real time.
 #pragma once

@@ -1,10 +1,10 @@
-// occ_bench: the benchmarks of DESIGN.md §7 side by side in one run.
+// occ_bench: the benchmarks of docs/DESIGN.md §7 side by side in one run.
 //   in:  config/*.yaml, sim/tracks/reference.yaml, config/graphs/sim*.yaml (--repo)
 //   runs: the control nodes and a bare relay chain as separate processes on udpm
 //         (interleaved), the stages in-process, the simulator's physics, the
 //         kinematics table build, the lockstep graph(s) through occ_launch
 //   out: a table on stdout, --out (out/bench/bench.json), child logs beside it
-//   Re-executes itself in a private network namespace (DESIGN.md §4) before any LCM.
+//   Re-executes itself in a private network namespace (docs/DESIGN.md §4) before any LCM.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <ctime>
@@ -113,7 +113,7 @@ int Run(const Flags& flags, const std::string& bin_dir) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "OCC benchmarks (DESIGN.md 7): pipeline latency vs a bare LCM relay chain, in-process "
+      "OCC benchmarks (docs/DESIGN.md 7): pipeline latency vs a bare LCM relay chain, in-process "
       "stages, simulator and lockstep speed, kinematics build time, CPU/RSS per process. "
       "Runs in a private network namespace."};
   Flags flags;

@@ -1,4 +1,4 @@
-// Pipeline latency through separate processes on udpm (DESIGN.md §7), side by side with a
+// Pipeline latency through separate processes on udpm (docs/DESIGN.md §7), side by side with a
 // bare relay chain of the same hop count, in one run.
 //
 //   tick source --OCC_MOTOR_STATE--> drivetrain --OCC_WHEEL_STATE--> planar_control

@@ -281,7 +281,7 @@ std::string ToTable(const Figures& f) {
                 f.kinematics.step_mm, static_cast<long long>(f.kinematics.rows),
                 f.kinematics.build_ms.p50, f.kinematics.build_ms.max);
   o << line;
-  o << "targets (DESIGN.md 7; medians and ratios of this run):\n";
+  o << "targets (docs/DESIGN.md 7; medians and ratios of this run):\n";
   for (const Target& t : Targets(f)) {
     std::snprintf(line, sizeof(line), "  %-44s %10.2f %s %-8g %s\n", t.figure.c_str(), t.value,
                   t.op.c_str(), t.limit, Mark(t.met()));

@@ -26,7 +26,7 @@ struct Figures {
   std::vector<LockstepResult> lockstep;
 };
 
-// One budget of DESIGN.md §7 and whether this run meets it.
+// One budget of docs/DESIGN.md §7 and whether this run meets it.
 struct Target {
   std::string figure;
   double value = 0.0;

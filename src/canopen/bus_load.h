@@ -1,6 +1,6 @@
 // Bus load of the cyclic traffic: each frame kind's bits on the wire (frame.h) times
 // its rate, over the bitrate. Nominal uses 47 + 8n bits, worst case adds the maximum
-// stuff bits (8-byte frame: 111 and 135 bits, DESIGN.md §5).
+// stuff bits (8-byte frame: 111 and 135 bits, docs/DESIGN.md §5).
 #pragma once
 
 #include <string>

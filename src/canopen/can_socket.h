@@ -5,7 +5,7 @@
 // setsockopt or bind closes it. The socket is non-blocking; a full transmit queue
 // (ENOBUFS, EAGAIN) is reported as SendResult::kQueueFull, never waited on. Error
 // frames (CAN_ERR_FLAG) are received with CanFrame::error set. SO_RCVBUF is enlarged
-// because a 1000-frame burst overruns the default buffer (DESIGN.md §5).
+// because a 1000-frame burst overruns the default buffer (docs/DESIGN.md §5).
 //
 // With `virtual_bus` (vcan) the libsocketcan state/counter/restart calls are skipped:
 // vcan has no link data for them.

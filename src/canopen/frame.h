@@ -46,7 +46,7 @@ inline void PutLe(uint8_t* p, uint32_t v, int bytes) {
 
 // Bits on the wire of a classic data frame with an 11-bit id and `data_bytes` bytes:
 // 47 + 8n nominal (SOF..IFS); worst-case stuffing adds one bit per four of the
-// 34 + 8n stuffed bits after the first. 8 bytes: 111 nominal, 135 worst (DESIGN.md §5).
+// 34 + 8n stuffed bits after the first. 8 bytes: 111 nominal, 135 worst (docs/DESIGN.md §5).
 inline int FrameBitsNominal(int data_bytes) { return 47 + 8 * data_bytes; }
 inline int FrameBitsWorstCase(int data_bytes) {
   return FrameBitsNominal(data_bytes) + (34 + 8 * data_bytes - 1) / 4;

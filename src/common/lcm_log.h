@@ -1,7 +1,7 @@
 // Reading recorded runs (LCM logs, lcm::LogFile) with the byte offset of every event, so
 // that damage is reported where it is: a truncated last event, garbage that the reader
 // had to skip to find the next sync word, or a message that does not decode as the type
-// its channel carries (DESIGN.md §3).
+// its channel carries (docs/DESIGN.md §3).
 #pragma once
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 // queue, health reporting at 10 Hz, SIGINT/SIGTERM handling and a run loop.
 //
 // A node's main() parses flags, loads config, builds its library object and calls
-// RunNode(); its handlers never throw (STYLE.md 6): they count and fall back.
+// RunNode(); its handlers never throw (docs/STYLE.md 6): they count and fall back.
 #pragma once
 
 #include <atomic>
@@ -15,7 +15,7 @@
 
 namespace occ {
 
-// Channel names (DESIGN.md §3).
+// Channel names (docs/DESIGN.md §3).
 namespace channel {
 inline constexpr const char* kTeleop = "OCC_TELEOP";
 inline constexpr const char* kObstacle = "OCC_OBSTACLE";
@@ -39,7 +39,7 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 // `flag` if non-empty, else $LCM_DEFAULT_URL, else kDefaultLcmUrl.
 std::string ResolveLcmUrl(const std::string& flag);
 
-// Queue capacity of control-channel subscriptions (DESIGN.md §3/§4). LCM drops a message
+// Queue capacity of control-channel subscriptions (docs/DESIGN.md §3/§4). LCM drops a message
 // that arrives while its subscription's queue is full, so with 1 a node that falls behind
 // handles the one message that waited and loses what came meanwhile: it never works
 // through a backlog of old ticks. A replay (tools/replay.py) has no back-pressure: its

@@ -11,7 +11,7 @@ class App;
 namespace occ {
 
 // --lcm-queue N: the capacity of each input subscription's queue (kControlQueue by default,
-// DESIGN.md §3; a replay, which has no back-pressure, raises it: tools/replay.py).
+// docs/DESIGN.md §3; a replay, which has no back-pressure, raises it: tools/replay.py).
 void AddLcmQueueFlag(CLI::App& app, int* capacity);
 
 // --<flag> S overriding the config key `config_key` (a wait for the tick's input, in

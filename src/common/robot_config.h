@@ -1,4 +1,4 @@
-// The robot's numbers, loaded once from config/robot.yaml (DESIGN.md §1).
+// The robot's numbers, loaded once from config/robot.yaml (docs/DESIGN.md §1).
 // Every value is SI; the YAML file gives the source of each one.
 #pragma once
 

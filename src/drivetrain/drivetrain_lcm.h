@@ -1,4 +1,4 @@
-// LCM conversion for the drivetrain manager (STYLE.md 3).
+// LCM conversion for the drivetrain manager (docs/STYLE.md 3).
 #pragma once
 
 #include "drivetrain/drivetrain_manager.h"

@@ -1,11 +1,11 @@
 // Drivetrain model: the only place that knows the gear ratio, the motor signs and the
-// motor-side units (DESIGN.md §3). Motor side uses the motor sign convention (left and
+// motor-side units (docs/DESIGN.md §3). Motor side uses the motor sign convention (left and
 // right motors are mounted mirrored); wheel side is positive = forward for every wheel.
 //
 //   wheel angle  [rad] = sign * motor position / gear
 //   rim speed    [m/s] = sign * motor velocity / gear * r
 //   wheel torque [N m] = sign * motor current * torque_gain,
-//                        torque_gain = k_t * gear * efficiency (DESIGN.md §8)
+//                        torque_gain = k_t * gear * efficiency (docs/DESIGN.md §8)
 //   motor target [rad/s] = sign * rim speed / r * gear
 #pragma once
 

@@ -42,7 +42,7 @@ bool FeedbackController::OnWheelState(const WheelState& state) {
 void FeedbackController::FilterTorques(const WheelState& state) {
   // Torque from current includes the torque that accelerates the rotor (J_m N² at the
   // wheel); remove it, then low-pass: otherwise the loop reads its own corrections
-  // back as torque and oscillates at half the loop rate (DESIGN.md §6).
+  // back as torque and oscillates at half the loop rate (docs/DESIGN.md §6).
   const double dt_s =
       previous_state_utime_ < 0 ? 0.0 : (state.utime - previous_state_utime_) * 1e-6;
   const bool first = previous_state_utime_ < 0 || dt_s <= 0.0 || dt_s > 1.0;

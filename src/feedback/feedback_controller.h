@@ -21,7 +21,7 @@
 //    back within about 10 mm of travel).
 //    Symmetric lead: after the correction, the pair that must turn faster keeps the
 //    larger input speed and the other is slowed, never below zero: no speed exceeds
-//    the input's and none is unbounded, on convex edges too (DESIGN.md §2). On top of
+//    the input's and none is unbounded, on convex edges too (docs/DESIGN.md §2). On top of
 //    feedforward the input already carries the geometric ratio and u trims it.
 // Pure: no clock, no LCM; dt comes from the caller (message timestamps).
 #pragma once

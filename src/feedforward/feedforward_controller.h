@@ -1,4 +1,4 @@
-// Feedforward over announced obstacles (thesis ch. 3, App. C.1; DESIGN.md §2).
+// Feedforward over announced obstacles (thesis ch. 3, App. C.1; docs/DESIGN.md §2).
 //
 // Pass-through until an obstacle is announced. Then, by the leading wheel pair's travel
 // measured from the encoders, the wheel pair whose motors must turn faster keeps the

@@ -1,4 +1,4 @@
-// LCM <-> feedforward library types (STYLE.md 3).
+// LCM <-> feedforward library types (docs/STYLE.md 3).
 #pragma once
 
 #include "feedforward/feedforward_controller.h"

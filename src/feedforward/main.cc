@@ -1,4 +1,4 @@
-// occ_feedforward: obstacle-aware wheel speed set-points (thesis ch. 3, DESIGN.md §2).
+// occ_feedforward: obstacle-aware wheel speed set-points (thesis ch. 3, docs/DESIGN.md §2).
 //   in:  --input (OCC_WHEEL_PLAN) wheel_speeds_t  the plan; one output per plan
 //   in:  OCC_WHEEL_STATE wheel_state_t  encoder angles: the leading pair's travel
 //   in:  OCC_OBSTACLE    obstacle_t     announcements (kind, gamma, size/spec, distance)

@@ -1,5 +1,5 @@
 // occ_bench_kinematics: how long the configuration table of the thesis' reference
-// triangle takes at 0.1 mm (target <= 5 ms, DESIGN.md §7 style budget; figures only).
+// triangle takes at 0.1 mm (target <= 5 ms, docs/DESIGN.md §7 style budget; figures only).
 //
 //   in:  --repeats N, --step-mm
 //   out: stdout: median / min / max build times for the CLI range (front from 0 until the

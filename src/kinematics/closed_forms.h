@@ -1,6 +1,6 @@
 // The thesis' closed forms for the wheel-centre speed ratio (chapter 3, appendix B),
 // kept as reference functions. They give q_c = v_b / v_f (or its inverse where the
-// rear leads), NOT the motor ratio q_m that body-mounted encoders need (DESIGN.md §2).
+// rear leads), NOT the motor ratio q_m that body-mounted encoders need (docs/DESIGN.md §2).
 //
 // The argument x is the leading wheel's travel, which the thesis writes v·t (or
 // n·2πr when discretised by revolutions); all lengths in metres, angles in radians.

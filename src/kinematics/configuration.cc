@@ -103,7 +103,7 @@ class RearTracker {
   Vec p_f_, t_f_;
 };
 
-// Ratios from the two centres and tangents (DESIGN.md §2), written so that c_b -> 0
+// Ratios from the two centres and tangents (docs/DESIGN.md §2), written so that c_b -> 0
 // (rear tangent perpendicular to the body, q_c -> infinity) keeps q_m finite.
 Configuration Evaluate(double s_f, double s_b, const Vec& p_f, const Vec& t_f, const Vec& p_b,
                        const Vec& t_b, double a, double r) {

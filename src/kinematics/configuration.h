@@ -1,6 +1,6 @@
 // Rigid-robot configuration on an offset path: for a front wheel-centre position
 // s_front, the rear position with |p(s_front) - p(s_rear)| = a, the body pitch and
-// the speed ratios (DESIGN.md §2).
+// the speed ratios (docs/DESIGN.md §2).
 #pragma once
 
 #include <vector>

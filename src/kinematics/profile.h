@@ -1,4 +1,4 @@
-// Plate profiles and the wheel-centre offset path (DESIGN.md §2). No LCM inside.
+// Plate profiles and the wheel-centre offset path (docs/DESIGN.md §2). No LCM inside.
 //
 // A profile is a polyline of straight plates: corner points in travel order, the
 // robot on the left of the travel direction (the surface normal is the travel

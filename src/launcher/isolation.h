@@ -1,4 +1,4 @@
-// Network isolation of simulation graphs (DESIGN.md §4): a graph with a simulator runs
+// Network isolation of simulation graphs (docs/DESIGN.md §4): a graph with a simulator runs
 // in a private network namespace whose only interface is lo, so that its LCM traffic
 // can never reach a real robot.
 #pragma once

@@ -2,7 +2,7 @@
 //   in:  graph file; OCC_HEALTH from every node (readiness, liveness)
 //   out: child processes with LCM_DEFAULT_URL set, per-node logs and run.lcmlog in
 //        the run folder, a live status table, exit 0 iff every node ended cleanly
-//   A graph with a simulator runs in a private network namespace (DESIGN.md §4).
+//   A graph with a simulator runs in a private network namespace (docs/DESIGN.md §4).
 #include <sys/stat.h>
 #include <unistd.h>
 

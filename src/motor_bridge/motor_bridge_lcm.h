@@ -1,4 +1,4 @@
-// LCM conversion for the motor bridge (STYLE.md 3): the bridge logic never sees
+// LCM conversion for the motor bridge (docs/STYLE.md 3): the bridge logic never sees
 // generated types.
 #pragma once
 

@@ -1,4 +1,4 @@
-// LCM conversion for planar control (STYLE.md 3): the controller never sees generated types.
+// LCM conversion for planar control (docs/STYLE.md 3): the controller never sees generated types.
 #pragma once
 
 #include <string>

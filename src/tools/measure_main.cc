@@ -1,4 +1,4 @@
-// occ_measure: DESIGN.md §8 measures of one recorded simulator run, as JSON.
+// occ_measure: docs/DESIGN.md §8 measures of one recorded simulator run, as JSON.
 //   in:  an LCM log (OCC_WHEEL_STATE, OCC_SIM_TRUTH, OCC_MOTOR_STATE, OCC_MOTOR_CMD),
 //        the track file it ran on, the robot file
 //   out: JSON on stdout (or --out FILE): per edge kind, gamma, edge peak, absolute
@@ -12,7 +12,7 @@
 #include "tools/run_measures.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"DESIGN.md §8 measures of a recorded simulator run"};
+  CLI::App app{"docs/DESIGN.md §8 measures of a recorded simulator run"};
   std::string log, track, robot_file = "config/robot.yaml", out, series;
   app.add_option("--log", log, "run.lcmlog of the run")->required()->check(CLI::ExistingFile);
   app.add_option("--track", track, "track file the run used")->required()->check(CLI::ExistingFile);

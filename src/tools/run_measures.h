@@ -1,4 +1,4 @@
-// The measures of DESIGN.md §8 for one recorded simulator run (an LCM log), using the
+// The measures of docs/DESIGN.md §8 for one recorded simulator run (an LCM log), using the
 // same code as the simulator's tests (sim/physics/measures.h): edge peaks, front/rear
 // fight, common-mode part, spring-torque ground truth, slip and speed accuracy.
 #pragma once

@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 rc=$?
 cat "$tmp/out.txt"
 [ $rc -eq 0 ] || { echo "FAIL: occ_bench exited $rc"; exit 1; }
-grep -q "targets (DESIGN.md 7" "$tmp/out.txt" || { echo "FAIL: no table"; exit 1; }
+grep -q "targets (docs/DESIGN.md 7" "$tmp/out.txt" || { echo "FAIL: no table"; exit 1; }
 .venv/bin/python - "$tmp/bench.json" <<'PY'
 import json, sys
 b = json.load(open(sys.argv[1]))

@@ -186,7 +186,7 @@ TEST(FrameBits, EightByteFrameIs111NominalAnd135Worst) {
 }
 
 TEST(BusLoad, DesignFigureForSyncPlusEightFullPdosAt500Hz) {
-  // DESIGN.md §5: SYNC + 4 RPDO + 4 TPDO of 8 bytes at 500 Hz = 47 % (57 % worst).
+  // docs/DESIGN.md §5: SYNC + 4 RPDO + 4 TPDO of 8 bytes at 500 Hz = 47 % (57 % worst).
   const std::vector<CyclicFrame> frames = {{"SYNC", 0, 500.0}, {"PDO", 8, 8 * 500.0}};
   const BusLoad l = ComputeBusLoad(frames, 1e6);
   EXPECT_NEAR(l.nominal_percent, 46.75, 0.01);

@@ -1,5 +1,5 @@
 // Issue 6's targets for the feedback, on the reference track in the simulator, through
-// the in-process composition of the real stages (src/compose): DESIGN.md §8 measures
+// the in-process composition of the real stages (src/compose): docs/DESIGN.md §8 measures
 // (edge peak, fight, slip) for uncontrolled, thesis, default and exact feedforward +
 // default, at the track's 10 mm/s, horizontal and on the vertical test ground.
 //

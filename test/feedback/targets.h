@@ -84,7 +84,7 @@ struct Reference {
 // generalised load the springs carry, Q = sum_i tau_s,i j_i (j_i = dpsi_i/dsigma =
 // (ds_i/dsigma)/r + dtheta/dsigma, the motor-side Jacobian of wheel i), shared equally,
 // tau_i = sign(j_i) Q / sum_i |j_i| (the split with the smallest largest torque:
-// sim/physics/measures.h), then read as the drive reads current, I k_t N eta (DESIGN.md
+// sim/physics/measures.h), then read as the drive reads current, I k_t N eta (docs/DESIGN.md
 // §8): a motor driving its wheel carries tau / (N eta), read as tau; a back-driven one
 // carries tau eta / N, read as eta^2 tau; plus the motor's Coulomb and viscous friction
 // times N eta. Nominal parameters; left out: the current noise, the rotor's acceleration

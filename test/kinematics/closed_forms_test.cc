@@ -1,5 +1,5 @@
 // The thesis' closed forms (eqs 3.1-3.8, B.2-B.15) against the numeric configuration
-// table: equal inside their true domains, and pinned where they break (DESIGN.md §2).
+// table: equal inside their true domains, and pinned where they break (docs/DESIGN.md §2).
 #include "kinematics/closed_forms.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Offset path and rigid-robot configuration table (DESIGN.md §2), against geometry
+// Offset path and rigid-robot configuration table (docs/DESIGN.md §2), against geometry
 // that follows from r = 30 mm, a = 50 mm alone.
 #include "kinematics/configuration.h"
 

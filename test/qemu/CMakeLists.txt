@@ -1,4 +1,4 @@
-# Real SocketCAN tests: Debian's kernel in QEMU with vcan (DESIGN.md §5). The kernel
+# Real SocketCAN tests: Debian's kernel in QEMU with vcan (docs/DESIGN.md §5). The kernel
 # package is downloaded at test time into the build tree's qemu-cache (never installed).
 occ_executable(occ_can_vm_probe SOURCES vm_probe.cc vm_cascade.cc
   DEPS occ_common occ_teleop_lib CLI11::CLI11)

@@ -107,7 +107,7 @@ TEST(Validation, EqualSpeedsPeakAtEveryEdgeAndSteeperEdgesPeakHigher) {
 }
 
 // Set speeds that follow the exact motor ratio q_m (issue 4): the fight nearly vanishes
-// (DESIGN.md §8: >= 90 % fight reduction); what remains of the edge peak is common-mode.
+// (docs/DESIGN.md §8: >= 90 % fight reduction); what remains of the edge peak is common-mode.
 // Printed for every edge of every track, with the remaining edge peak and common-mode
 // part. Asserted where the physics allows it on the §8 (current-based) measure; three
 // edges miss it for reasons measured in sim/README.md ("Validation 4"):
@@ -147,7 +147,7 @@ TEST(Validation, ExactMotorRatioRemovesTheFrontRearFight) {
 }
 
 // q_m followed in position (equal wind-up): in the springs, the ground truth beside the
-// reported torque (DESIGN.md §8), the fight is gone at every edge, the apex and the
+// reported torque (docs/DESIGN.md §8), the fight is gone at every edge, the apex and the
 // I-profile included. The reference track's third edge has no uncontrolled spring fight
 // to reduce (its run starts the edge wound up): there the fight itself must be small.
 TEST(Validation, MotorRatioFollowedInPositionRemovesTheSpringFightAtEveryEdge) {
@@ -240,7 +240,7 @@ Residual ResidualOf(const DecomposedRun& r) {
 }
 
 // An independent check of the simulator's torque reporting: the current-based wheel
-// torque (DESIGN.md §8) rebuilt from the spring torques, the true motor motion and the
+// torque (docs/DESIGN.md §8) rebuilt from the spring torques, the true motor motion and the
 // motor equation, never from the current. Without current noise the two differ only by
 // what the tick cannot resolve: no bias per motor (a missing or wrong term, e.g. the
 // viscous friction's ~0.015 N m, would show), an rms within half the drive's

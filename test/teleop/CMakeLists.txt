@@ -17,7 +17,7 @@ add_test(NAME teleop_smoke_bad_mission
 set_tests_properties(teleop_smoke_bad_mission PROPERTIES LABELS unit TIMEOUT 30)
 
 # A real kernel input device: uinput pad read by GamepadNode through libevdev, inside
-# QEMU (DESIGN.md §5; this machine's kernel has no uinput). Skips (77) without QEMU,
+# QEMU (docs/DESIGN.md §5; this machine's kernel has no uinput). Skips (77) without QEMU,
 # busybox-static or a downloadable kernel package.
 add_executable(teleop_uinput_pad_check uinput_pad_check.cc)
 target_link_libraries(teleop_uinput_pad_check PRIVATE occ_teleop_lib)

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Boots Debian 12's own kernel in QEMU with evdev and uinput loaded (this machine's kernel
-# has no uinput; DESIGN.md §5), shares the host root read-only over virtio-9p and runs
+# has no uinput; docs/DESIGN.md §5), shares the host root read-only over virtio-9p and runs
 # CHECK (teleop_uinput_pad_check) inside, chrooted into the host root: the VM recipe of
 # test/qemu/vm_run.sh with other modules.
 #
