@@ -62,6 +62,19 @@ struct Constants {
   PerWheel eta_mean, eta_half_gap;  // (1/eta + eta)/2, (1/eta - eta)/2
 };
 
+// The per-wheel terms of one evaluation of the equations of motion, filled step by step.
+// Most of the time goes into square roots and divisions. The wheels are independent until
+// their forces are summed, so each step is a plain loop over the four wheels that the
+// compiler runs two wheels at a time. Wheel order FL, FR, RR, RL: 0/1 are the front pair,
+// 2/3 the rear pair.
+struct WheelTerms {
+  PerWheel jac, v, omega;                                        // speeds
+  PerWheel inv_speed, creep, inv_compliance, rolling_sign;       // creep law
+  PerWheel traction, rolling, slip, spring, windup_rate, power;  // contact
+  PerWheel current, factor, friction;                            // motor
+  PerWheel lateral{}, v_lateral{};                               // skid, zero unless turning
+};
+
 }  // namespace
 
 struct Simulator::Impl {
@@ -133,6 +146,16 @@ struct Simulator::Impl {
   void ControlUpdate();
   void Substep(double h);
   void Derivative(const State& s, State* d, WheelForces* forces) const;
+  // The steps of Derivative(), in its order.
+  void WheelSpeeds(const State& s, const BodyJacobians& jac, WheelTerms* w) const;
+  void CreepCoefficients(WheelTerms* w) const;
+  void ContactForces(const State& s, double pitch_rate, WheelTerms* w) const;
+  void MotorTerms(WheelTerms* w) const;
+  void LateralFriction(double yaw_rate, WheelTerms* w) const;
+  void WheelDerivatives(const WheelTerms& w, State* d) const;
+  double BodyDerivatives(const State& s, const BodyJacobians& jac, const WheelTerms& w,
+                         State* d) const;
+  void PowerFlows(const WheelTerms& w, bool turning, State* d) const;
   void UpdateNormalForces();
   double StoredEnergy() const;
   BodyPose pose;  // at the end of the last tick
@@ -295,108 +318,152 @@ void Simulator::Impl::ControlUpdate() {
 // transient held for this substep, the body's generalised coordinate sigma and the yaw.
 void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) const {
   const BodyJacobians jac = body.JacobiansAt(s[kSigma]);
-  const double sd = s[kSigmaDot], yaw_rate = s[kYawRate];
-  const double pitch_rate = jac.dpitch * sd;
-  const Constants& q = constants;
-  // Most of the time goes into square roots and divisions. The wheels are independent
-  // until their forces are summed, so each step below is a plain loop over the four
-  // wheels that the compiler runs two wheels at a time. Wheel order FL, FR, RR, RL: 0/1
-  // are the front pair, 2/3 the rear pair.
-  const std::array<double, kNumWheels> jac_i = {jac.ds_front, jac.ds_front, jac.ds_rear,
-                                                jac.ds_rear};
-  std::array<double, kNumWheels> v, omega;
-  for (int i = 0; i < kNumWheels; ++i) {
-    v[i] = jac_i[i] * sd + side_lateral_m[i] * yaw_rate;
-    omega[i] = s[kOmega + i];
+  const bool turning = s[kYawRate] != 0.0;
+  WheelTerms w;
+  // Ground speed of each wheel centre and speed of each motor.
+  WheelSpeeds(s, jac, &w);
+  // The creep law's coefficient at those speeds and the rolling resistance's sign.
+  CreepCoefficients(&w);
+  // Traction, slip and spring torque of the massless wheel, in closed form.
+  ContactForces(s, jac.dpitch * s[kSigmaDot], &w);
+  // Motor current, gear efficiency factor and friction.
+  MotorTerms(&w);
+  // Lateral skid friction while turning.
+  if (turning) LateralFriction(s[kYawRate], &w);
+  // Motor angles and speeds, spring wind-up and wheel paths.
+  WheelDerivatives(w, d);
+  // The body's sigma and yaw.
+  const double sigma_ddot = BodyDerivatives(s, jac, w, d);
+  // The power flows that the energy balance integrates.
+  PowerFlows(w, turning, d);
+  if (out != nullptr) {
+    out->traction_n = w.traction;
+    out->rolling_n = w.rolling;
+    out->spring_nm = w.spring;
+    out->slip_m_s = w.slip;
+    out->current_a = w.current;
+    out->ground_speed_m_s = w.v;
+    out->sigma_ddot = sigma_ddot;
   }
-  // Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
-  std::array<double, kNumWheels> inv_speed, creep, inv_compliance, rolling_sign;
+}
+
+void Simulator::Impl::WheelSpeeds(const State& s, const BodyJacobians& jac, WheelTerms* w) const {
+  const double sd = s[kSigmaDot], yaw_rate = s[kYawRate];
+  w->jac = {jac.ds_front, jac.ds_front, jac.ds_rear, jac.ds_rear};
   for (int i = 0; i < kNumWheels; ++i) {
-    inv_speed[i] = 1.0 / std::sqrt(v[i] * v[i] + q.creep_speed2);
-    creep[i] = q.creep * inv_speed[i];
-    inv_compliance[i] = 1.0 / (q.r * creep[i] + q.c_over_r);
+    w->v[i] = w->jac[i] * sd + side_lateral_m[i] * yaw_rate;
+    w->omega[i] = s[kOmega + i];
+  }
+}
+
+// Creep: traction = C * slip / sqrt(v^2 + v_min^2), saturating at mu * N.
+void Simulator::Impl::CreepCoefficients(WheelTerms* w) const {
+  const Constants& q = constants;
+  for (int i = 0; i < kNumWheels; ++i) {
+    w->inv_speed[i] = 1.0 / std::sqrt(w->v[i] * w->v[i] + q.creep_speed2);
+    w->creep[i] = q.creep * w->inv_speed[i];
+    w->inv_compliance[i] = 1.0 / (q.r * w->creep[i] + q.c_over_r);
   }
   if (q.shared_sqrt) {
-    for (int i = 0; i < kNumWheels; ++i) rolling_sign[i] = v[i] * inv_speed[i];
+    for (int i = 0; i < kNumWheels; ++i) w->rolling_sign[i] = w->v[i] * w->inv_speed[i];
   } else {
     for (int i = 0; i < kNumWheels; ++i) {
-      rolling_sign[i] = Smooth(v[i], robot.contact.rolling_smoothing_m_s);
+      w->rolling_sign[i] = Smooth(w->v[i], robot.contact.rolling_smoothing_m_s);
     }
   }
-  // The massless wheel between the damped spring and the contact, in closed form.
-  std::array<double, kNumWheels> traction, rolling, slip, spring, windup_rate, power;
+}
+
+// The massless wheel between the damped spring and the contact: the spring's torque equals
+// the contact's, the slip follows, and a traction above mu * N saturates.
+void Simulator::Impl::ContactForces(const State& s, double pitch_rate, WheelTerms* w) const {
+  const Constants& q = constants;
   for (int i = 0; i < kNumWheels; ++i) {
     const double normal = normal_n[i];
-    rolling[i] = q.rolling * normal * rolling_sign[i];
+    w->rolling[i] = q.rolling * normal * w->rolling_sign[i];
     const double a =
-        q.k * s[kDelta + i] + q.c * (omega[i] * q.inv_gear - pitch_rate - v[i] * q.inv_r);
-    slip[i] = (a - q.r * rolling[i]) * inv_compliance[i];
-    traction[i] = creep[i] * slip[i];
+        q.k * s[kDelta + i] + q.c * (w->omega[i] * q.inv_gear - pitch_rate - w->v[i] * q.inv_r);
+    w->slip[i] = (a - q.r * w->rolling[i]) * w->inv_compliance[i];
+    w->traction[i] = w->creep[i] * w->slip[i];
     const double limit = q.mu * normal;
-    if (std::abs(traction[i]) > limit) {
-      traction[i] = std::copysign(limit, slip[i]);
-      slip[i] = (a - q.r * (traction[i] + rolling[i])) * q.r_over_c;
+    if (std::abs(w->traction[i]) > limit) {
+      w->traction[i] = std::copysign(limit, w->slip[i]);
+      w->slip[i] = (a - q.r * (w->traction[i] + w->rolling[i])) * q.r_over_c;
     }
-    spring[i] = q.r * (traction[i] + rolling[i]);
-    const double wheel_rate = (v[i] + slip[i]) * q.inv_r + pitch_rate;
-    windup_rate[i] = omega[i] * q.inv_gear - wheel_rate;
-    power[i] = spring[i] * omega[i] * q.inv_gear;  // > 0: the motor drives the wheel
+    w->spring[i] = q.r * (w->traction[i] + w->rolling[i]);
+    const double wheel_rate = (w->v[i] + w->slip[i]) * q.inv_r + pitch_rate;
+    w->windup_rate[i] = w->omega[i] * q.inv_gear - wheel_rate;
+    w->power[i] = w->spring[i] * w->omega[i] * q.inv_gear;  // > 0: the motor drives the wheel
   }
-  // Motor: current, gear efficiency in both power directions (blended smoothly around
-  // zero power), friction.
-  std::array<double, kNumWheels> current, factor, friction;
+}
+
+// Motor: current, gear efficiency in both power directions (blended smoothly around zero
+// power), friction.
+void Simulator::Impl::MotorTerms(WheelTerms* w) const {
+  const Constants& q = constants;
   for (int i = 0; i < kNumWheels; ++i) {
-    current[i] = (voltage_v[i] - q.ke[i] * omega[i]) * q.inv_resistance[i] + transient_mean_a[i];
-    factor[i] = q.eta_mean[i] + q.eta_half_gap[i] * SmoothFast(power[i], q.power_smoothing);
-    friction[i] =
-        q.viscous[i] * omega[i] + q.coulomb[i] * SmoothFast(omega[i], q.coulomb_smoothing);
+    w->current[i] =
+        (voltage_v[i] - q.ke[i] * w->omega[i]) * q.inv_resistance[i] + transient_mean_a[i];
+    w->factor[i] = q.eta_mean[i] + q.eta_half_gap[i] * SmoothFast(w->power[i], q.power_smoothing);
+    w->friction[i] =
+        q.viscous[i] * w->omega[i] + q.coulomb[i] * SmoothFast(w->omega[i], q.coulomb_smoothing);
   }
-  // Lateral skid friction while turning: both wheels of a pair have the same lateral speed.
-  std::array<double, kNumWheels> lateral{}, v_lateral{};
-  if (yaw_rate != 0.0) {
-    for (int i = 0; i < kNumWheels; ++i) v_lateral[i] = yaw_rate * longitudinal_m[i];
-    const double front_lat = Smooth(v_lateral[0], q.lateral_smoothing);
-    const double rear_lat = Smooth(v_lateral[2], q.lateral_smoothing);
-    for (int i = 0; i < kNumWheels; ++i) {
-      lateral[i] = -q.mu * normal_n[i] * (i < 2 ? front_lat : rear_lat);
-    }
+}
+
+// Lateral skid friction while turning: both wheels of a pair have the same lateral speed.
+void Simulator::Impl::LateralFriction(double yaw_rate, WheelTerms* w) const {
+  const Constants& q = constants;
+  for (int i = 0; i < kNumWheels; ++i) w->v_lateral[i] = yaw_rate * longitudinal_m[i];
+  const double front_lat = Smooth(w->v_lateral[0], q.lateral_smoothing);
+  const double rear_lat = Smooth(w->v_lateral[2], q.lateral_smoothing);
+  for (int i = 0; i < kNumWheels; ++i) {
+    w->lateral[i] = -q.mu * normal_n[i] * (i < 2 ? front_lat : rear_lat);
   }
+}
+
+void Simulator::Impl::WheelDerivatives(const WheelTerms& w, State* d) const {
+  const Constants& q = constants;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double load = w.spring[i] * q.inv_gear * w.factor[i];
+    (*d)[kAlpha + i] = w.omega[i];
+    (*d)[kOmega + i] = (q.kt[i] * w.current[i] - w.friction[i] - load) * q.inv_inertia[i];
+    (*d)[kDelta + i] = w.windup_rate[i];
+    (*d)[kPath + i] = std::abs(w.v[i]);
+  }
+}
+
+// Generalised forces on sigma (gravity, traction, spring reaction on the pitch) and on the
+// yaw; returns sigma's acceleration.
+double Simulator::Impl::BodyDerivatives(const State& s, const BodyJacobians& jac,
+                                        const WheelTerms& w, State* d) const {
+  const double sd = s[kSigmaDot], yaw_rate = s[kYawRate];
   double q_sigma = robot.mass_kg * gravity.dot(jac.dcom);
   double q_yaw = 0.0;
-  double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
   for (int i = 0; i < kNumWheels; ++i) {
-    const double load = spring[i] * q.inv_gear * factor[i];
-    (*d)[kAlpha + i] = omega[i];
-    (*d)[kOmega + i] = (q.kt[i] * current[i] - friction[i] - load) * q.inv_inertia[i];
-    (*d)[kDelta + i] = windup_rate[i];
-    (*d)[kPath + i] = std::abs(v[i]);
-    q_sigma += traction[i] * jac_i[i] + jac.dpitch * spring[i];
-    q_yaw += traction[i] * side_lateral_m[i];
-    if (yaw_rate != 0.0) {
-      q_yaw += longitudinal_m[i] * lateral[i];
-      p_lat -= lateral[i] * v_lateral[i];
-    }
-    p_in += voltage_v[i] * current[i];
-    p_res += q.resistance[i] * current[i] * current[i];
-    p_fric += friction[i] * omega[i];
-    p_gear += power[i] * (factor[i] - 1.0);
-    p_damp += q.c * windup_rate[i] * windup_rate[i];
-    p_slip += traction[i] * slip[i];
-    p_roll += rolling[i] * (v[i] + slip[i]);
-  }
-  if (out != nullptr) {
-    out->traction_n = traction;
-    out->rolling_n = rolling;
-    out->spring_nm = spring;
-    out->slip_m_s = slip;
-    out->current_a = current;
-    out->ground_speed_m_s = v;
+    q_sigma += w.traction[i] * w.jac[i] + jac.dpitch * w.spring[i];
+    q_yaw += w.traction[i] * side_lateral_m[i];
+    if (yaw_rate != 0.0) q_yaw += longitudinal_m[i] * w.lateral[i];
   }
   const double sigma_ddot = (q_sigma - 0.5 * jac.dmass_kg_m * sd * sd) * jac.inv_mass_1_kg;
   (*d)[kSigma] = sd;
   (*d)[kSigmaDot] = sigma_ddot;
   (*d)[kYaw] = yaw_rate;
-  (*d)[kYawRate] = q_yaw * q.inv_yaw_inertia;
+  (*d)[kYawRate] = q_yaw * constants.inv_yaw_inertia;
+  return sigma_ddot;
+}
+
+void Simulator::Impl::PowerFlows(const WheelTerms& w, bool turning, State* d) const {
+  const Constants& q = constants;
+  double p_in = 0, p_res = 0, p_fric = 0, p_gear = 0, p_damp = 0, p_slip = 0, p_roll = 0, p_lat = 0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (turning) p_lat -= w.lateral[i] * w.v_lateral[i];
+    p_in += voltage_v[i] * w.current[i];
+    p_res += q.resistance[i] * w.current[i] * w.current[i];
+    p_fric += w.friction[i] * w.omega[i];
+    p_gear += w.power[i] * (w.factor[i] - 1.0);
+    p_damp += q.c * w.windup_rate[i] * w.windup_rate[i];
+    p_slip += w.traction[i] * w.slip[i];
+    p_roll += w.rolling[i] * (w.v[i] + w.slip[i]);
+  }
   (*d)[kEnergyIn] = p_in;
   (*d)[kEnergyResistive] = p_res;
   (*d)[kEnergyFriction] = p_fric;
@@ -405,7 +472,6 @@ void Simulator::Impl::Derivative(const State& s, State* d, WheelForces* out) con
   (*d)[kEnergySlip] = p_slip;
   (*d)[kEnergyRolling] = p_roll;
   (*d)[kEnergyLateral] = p_lat;
-  if (out != nullptr) out->sigma_ddot = sigma_ddot;
 }
 
 // Normal force per wheel = magnet force + the constraint reaction that keeps the pair on
