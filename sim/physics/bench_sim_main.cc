@@ -103,145 +103,181 @@ void PrintRebuildError(const Samples& rebuilt, const Samples& reported) {
       kStartUp_s, n, std::sqrt(sum2 / double(std::max<size_t>(n, 1))), worst);
 }
 
-}  // namespace
+using Terms = std::array<Samples, occ::sim::kNumTorqueTerms>;
 
-int main(int argc, char** argv) {
-  CLI::App app{"Simulator benchmark and open-loop run (docs/DESIGN.md §7, §8)"};
+struct Flags {
   std::string track_file = "sim/tracks/reference.yaml", robot_file = "config/robot.yaml";
   std::string drive = "equal", csv;
   double rate_hz = 1000.0, substep_s = 0.0005, speed = 0.0;
   int order = 2;
   uint64_t seed = 1;
-  app.add_option("--track", track_file, "track file")->check(CLI::ExistingFile);
-  app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
-  app.add_option("--rate-hz", rate_hz, "tick rate")->check(CLI::Range(10.0, 100000.0));
-  app.add_option("--substep-s", substep_s, "max integration substep")
+  bool decompose = false, no_noise = false;
+};
+
+void AddFlags(CLI::App& app, Flags* f) {
+  app.add_option("--track", f->track_file, "track file")->check(CLI::ExistingFile);
+  app.add_option("--robot", f->robot_file, "robot file")->check(CLI::ExistingFile);
+  app.add_option("--rate-hz", f->rate_hz, "tick rate")->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--substep-s", f->substep_s, "max integration substep")
       ->check(CLI::Range(1e-6, 0.01));
-  app.add_option("--order", order, "Runge-Kutta order (2 or 4)")->check(CLI::IsMember({2, 4}));
-  app.add_option("--seed", seed, "seed of spread and noise");
-  app.add_option("--speed", speed, "rim speed [m/s] (default: the track's)");
-  app.add_option("--drive", drive,
+  app.add_option("--order", f->order, "Runge-Kutta order (2 or 4)")->check(CLI::IsMember({2, 4}));
+  app.add_option("--seed", f->seed, "seed of spread and noise");
+  app.add_option("--speed", f->speed, "rim speed [m/s] (default: the track's)");
+  app.add_option("--drive", f->drive,
                  "equal (uncontrolled), exact (q_m speeds from ground truth) or exact-position "
                  "(q_m followed in position, equal wind-up)")
       ->check(CLI::IsMember({"equal", "exact", "exact-position"}));
-  app.add_option("--csv", csv, "write per-tick samples here");
-  bool decompose = false, no_noise = false;
-  app.add_flag("--decompose", decompose,
+  app.add_option("--csv", f->csv, "write per-tick samples here");
+  app.add_flag("--decompose", f->decompose,
                "per edge, the fight of the reported torque rebuilt from ground truth term by "
                "term: spring torque, gear efficiency by power direction, nominal k_t and eta, "
                "motor friction, rotor acceleration (sim/README.md, Validation 4)");
-  app.add_flag("--no-current-noise", no_noise, "report the currents without sensor noise");
+  app.add_flag("--no-current-noise", f->no_noise, "report the currents without sensor noise");
+}
+
+// Physics alone: Step() with equal targets for 60 simulated seconds, nothing recorded.
+void BenchPhysics(const occ::RobotConfig& robot, const occ::sim::Track& track,
+                  const occ::sim::SimOptions& o, double rate_hz) {
+  occ::sim::Simulator bench(robot, track, o);
+  const auto targets = occ::sim::EqualTargets(robot, track.drive_speed_m_s);
+  const int ticks = static_cast<int>(60.0 * rate_hz);
+  const auto w0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  for (int k = 0; k < ticks; ++k) bench.Step(targets);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  std::printf(
+      "physics alone: %.0f s simulated in %.3f s CPU (%.3f s wall): %.0fx real time at %.0f Hz "
+      "(%.0fx by wall clock on this shared machine)\n",
+      bench.time_s(), cpu, wall, bench.time_s() / cpu, rate_hz, bench.time_s() / wall);
+}
+
+occ::sim::Drive ParseDrive(const std::string& drive) {
+  return drive == "equal"   ? occ::sim::Drive::kEqual
+         : drive == "exact" ? occ::sim::Drive::kExactRatio
+                            : occ::sim::Drive::kExactPosition;
+}
+
+// The §8 measures of every corner edge, on the reported torque and on the ground-truth
+// spring torques (docs/DESIGN.md §8: beside the reported torque): what the drivetrain really
+// carries, without the current-based reading's efficiency, friction and rotor terms.
+void PrintEdges(const occ::RobotConfig& robot, const occ::sim::Simulator& sim,
+                const occ::sim::RunResult& run, const Terms* terms) {
+  const auto edges = occ::sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
+  Samples springs = run.samples;
+  for (size_t k = 0; k < springs.size(); ++k) {
+    springs[k].wheel_torque_nm = run.truths[k].spring_torque_nm;
+  }
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const occ::sim::EdgeFeature feature{edges[e].begin_s_m, edges[e].end_s_m};
+    const auto m = occ::sim::MeasureEdge(run.samples, feature);
+    if (!m) {
+      std::printf("edge %zu: window not covered\n", e);
+      continue;
+    }
+    std::printf(
+        "edge %zu [%.1f, %.1f] mm: peak |tau| %.3f N m, edge peak %.3f N m (motor %d), fight "
+        "%.3f N m (abs %.3f), common-mode %.3f N m (abs %.3f), window %.1f-%.1f s\n",
+        e, edges[e].begin_s_m * 1e3, edges[e].end_s_m * 1e3, m->peak_abs_nm, m->edge_peak_nm,
+        m->peak_motor, m->fight_nm, m->fight_abs_nm, m->common_nm, m->common_abs_nm,
+        m->window_begin_time_s, m->window_end_time_s);
+    const auto s = occ::sim::MeasureEdge(springs, feature);
+    std::printf("  spring torques: edge peak %.3f N m, fight %.3f N m, common-mode %.3f N m\n",
+                s->edge_peak_nm, s->fight_nm, s->common_nm);
+    if (terms != nullptr) {
+      PrintDecomposition(*terms, feature, *m);
+      PrintWindUp(robot, run, *m);
+    }
+  }
+}
+
+// Whole-run figures: slip by the thesis' method, the largest spring torque and wheel slip,
+// and the energy balance.
+void PrintTotals(const occ::RobotConfig& robot, const occ::sim::Simulator& sim,
+                 const occ::sim::RunResult& run) {
+  double max_spring = 0, max_slip = 0;
+  for (const auto& t : run.truths) {
+    for (int i = 0; i < 4; ++i) {
+      max_spring = std::max(max_spring, std::abs(t.spring_torque_nm[i]));
+      max_slip = std::max(max_slip, std::abs(t.wheel_slip[i]));
+    }
+  }
+  const double slip = occ::sim::Slip(run.motor_travel_rad, robot.gear_ratio,
+                                     robot.geometry.wheel_radius_m, run.real_distance_m);
+  const occ::sim::EnergyBalance e = sim.energy();
+  std::printf(
+      "slip (Table D.1 method) %.4f %%, max |spring torque| %.3f N m, max |wheel slip| %.4f\n",
+      slip * 100, max_spring, max_slip);
+  std::printf(
+      "energy: in %.4f J, losses %.4f J, stored %.4f J (gravity %.4f J), residual %.3g %%\n",
+      e.in_j, e.loss_j(), e.stored_j, e.gravity_j, 100 * e.residual_j() / e.in_j);
+}
+
+// One row a tick; with --decompose, the full rebuild from ground truth beside the reported
+// torque.
+void WriteCsv(const std::string& path, const occ::sim::RunResult& run, const Terms* terms) {
+  std::ofstream f(path);
+  f << "time_s,s_front_m,s_rear_m,tau_fl,tau_fr,tau_rr,tau_rl,spring_fl,spring_fr,spring_rr,"
+       "spring_rl,normal_fl,normal_rr";
+  if (terms != nullptr) f << ",rebuilt_fl,rebuilt_fr,rebuilt_rr,rebuilt_rl";
+  f << '\n';
+  for (size_t k = 0; k < run.samples.size(); ++k) {
+    const auto& s = run.samples[k];
+    const auto& t = run.truths[k];
+    f << s.time_s << ',' << s.s_lead_m << ',' << s.s_trail_m;
+    for (double x : s.wheel_torque_nm) f << ',' << x;
+    for (double x : t.spring_torque_nm) f << ',' << x;
+    f << ',' << t.normal_force_n[0] << ',' << t.normal_force_n[2];
+    if (terms != nullptr) {
+      for (double x : terms->back()[k].wheel_torque_nm) f << ',' << x;
+    }
+    f << '\n';
+  }
+}
+
+void Run(const Flags& flags) {
+  const occ::RobotConfig robot = occ::LoadRobotConfig(flags.robot_file);
+  const occ::sim::Track track = occ::sim::LoadTrack(flags.track_file);
+  occ::sim::SimOptions o;
+  o.tick_s = 1.0 / flags.rate_hz;
+  o.max_substep_s = flags.substep_s;
+  o.integrator_order = flags.order;
+  o.seed = flags.seed;
+  o.sensor_noise = !flags.no_noise;
+  BenchPhysics(robot, track, o, flags.rate_hz);
+  occ::sim::Simulator sim(robot, track, o);
+  const double v = flags.speed > 0 ? flags.speed : track.drive_speed_m_s;
+  const occ::sim::Drive d = ParseDrive(flags.drive);
+  const occ::sim::RunResult run = occ::sim::RunTrack(&sim, d, v, 600.0, true);
+  if (d == occ::sim::Drive::kExactPosition) {
+    // ExactPositionDrive's correction gain: a quarter of the drive's slowest hold pole.
+    const occ::sim::ExactPositionDrive position(sim);
+    std::printf("exact-position: drive hold pole %.2f /s, correction gain K %.2f /s\n",
+                occ::sim::DriveHoldPole(robot), position.correction_gain_1_s());
+  }
+  std::printf("track %s, drive %s at %.1f mm/s, %.0f Hz tick, substep %.3g s, RK%d\n",
+              flags.track_file.c_str(), flags.drive.c_str(), v * 1e3, flags.rate_hz,
+              flags.substep_s, flags.order);
+  std::printf("simulated %.2f s in %.3f s wall: %.0fx real time (%s)\n", run.sim_s, run.wall_s,
+              run.sim_s / run.wall_s,
+              run.finished ? "finished" : (run.stalled ? "STALLED" : "time limit"));
+  const Terms terms = flags.decompose ? occ::sim::DecomposeReportedTorque(sim, run) : Terms{};
+  const Terms* rebuilt = flags.decompose ? &terms : nullptr;
+  PrintEdges(robot, sim, run, rebuilt);
+  if (rebuilt != nullptr) PrintRebuildError(terms.back(), run.samples);
+  PrintTotals(robot, sim, run);
+  if (!flags.csv.empty()) WriteCsv(flags.csv, run, rebuilt);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Simulator benchmark and open-loop run (docs/DESIGN.md §7, §8)"};
+  Flags flags;
+  AddFlags(app, &flags);
   CLI11_PARSE(app, argc, argv);
   try {
-    const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
-    const occ::sim::Track track = occ::sim::LoadTrack(track_file);
-    occ::sim::SimOptions o;
-    o.tick_s = 1.0 / rate_hz;
-    o.max_substep_s = substep_s;
-    o.integrator_order = order;
-    o.seed = seed;
-    o.sensor_noise = !no_noise;
-    {
-      // Physics alone: Step() with equal targets, nothing recorded.
-      occ::sim::Simulator bench(robot, track, o);
-      const auto targets = occ::sim::EqualTargets(robot, track.drive_speed_m_s);
-      const int ticks = static_cast<int>(60.0 * rate_hz);
-      const auto w0 = std::chrono::steady_clock::now();
-      const std::clock_t c0 = std::clock();
-      for (int k = 0; k < ticks; ++k) bench.Step(targets);
-      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      std::printf(
-          "physics alone: %.0f s simulated in %.3f s CPU (%.3f s wall): %.0fx real time at %.0f Hz "
-          "(%.0fx by wall clock on this shared machine)\n",
-          bench.time_s(), cpu, wall, bench.time_s() / cpu, rate_hz, bench.time_s() / wall);
-    }
-    occ::sim::Simulator sim(robot, track, o);
-    const double v = speed > 0 ? speed : track.drive_speed_m_s;
-    const auto d = drive == "equal"   ? occ::sim::Drive::kEqual
-                   : drive == "exact" ? occ::sim::Drive::kExactRatio
-                                      : occ::sim::Drive::kExactPosition;
-    const occ::sim::RunResult run = occ::sim::RunTrack(&sim, d, v, 600.0, true);
-    if (d == occ::sim::Drive::kExactPosition) {
-      // ExactPositionDrive's correction gain: a quarter of the drive's slowest hold pole.
-      const occ::sim::ExactPositionDrive position(sim);
-      std::printf("exact-position: drive hold pole %.2f /s, correction gain K %.2f /s\n",
-                  occ::sim::DriveHoldPole(robot), position.correction_gain_1_s());
-    }
-    std::printf("track %s, drive %s at %.1f mm/s, %.0f Hz tick, substep %.3g s, RK%d\n",
-                track_file.c_str(), drive.c_str(), v * 1e3, rate_hz, substep_s, order);
-    std::printf("simulated %.2f s in %.3f s wall: %.0fx real time (%s)\n", run.sim_s, run.wall_s,
-                run.sim_s / run.wall_s,
-                run.finished ? "finished" : (run.stalled ? "STALLED" : "time limit"));
-    const auto edges = occ::sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m);
-    // The same measures on the ground-truth spring torques (docs/DESIGN.md §8: beside the
-    // reported torque): what the drivetrain really carries, without the current-based
-    // reading's efficiency, friction and rotor terms.
-    std::vector<occ::sim::MeasureSample> springs = run.samples;
-    for (size_t k = 0; k < springs.size(); ++k) {
-      springs[k].wheel_torque_nm = run.truths[k].spring_torque_nm;
-    }
-    const auto terms =
-        decompose ? occ::sim::DecomposeReportedTorque(sim, run)
-                  : std::array<std::vector<occ::sim::MeasureSample>, occ::sim::kNumTorqueTerms>{};
-    for (size_t e = 0; e < edges.size(); ++e) {
-      const auto m = occ::sim::MeasureEdge(run.samples, {edges[e].begin_s_m, edges[e].end_s_m});
-      if (!m) {
-        std::printf("edge %zu: window not covered\n", e);
-        continue;
-      }
-      std::printf(
-          "edge %zu [%.1f, %.1f] mm: peak |tau| %.3f N m, edge peak %.3f N m (motor %d), fight "
-          "%.3f N m (abs %.3f), common-mode %.3f N m (abs %.3f), window %.1f-%.1f s\n",
-          e, edges[e].begin_s_m * 1e3, edges[e].end_s_m * 1e3, m->peak_abs_nm, m->edge_peak_nm,
-          m->peak_motor, m->fight_nm, m->fight_abs_nm, m->common_nm, m->common_abs_nm,
-          m->window_begin_time_s, m->window_end_time_s);
-      const auto s = occ::sim::MeasureEdge(springs, {edges[e].begin_s_m, edges[e].end_s_m});
-      std::printf("  spring torques: edge peak %.3f N m, fight %.3f N m, common-mode %.3f N m\n",
-                  s->edge_peak_nm, s->fight_nm, s->common_nm);
-      if (decompose) {
-        PrintDecomposition(terms, {edges[e].begin_s_m, edges[e].end_s_m}, *m);
-        PrintWindUp(robot, run, *m);
-      }
-    }
-    if (decompose) PrintRebuildError(terms.back(), run.samples);
-    double max_spring = 0, max_slip = 0;
-    for (const auto& t : run.truths) {
-      for (int i = 0; i < 4; ++i) {
-        max_spring = std::max(max_spring, std::abs(t.spring_torque_nm[i]));
-        max_slip = std::max(max_slip, std::abs(t.wheel_slip[i]));
-      }
-    }
-    const double slip = occ::sim::Slip(run.motor_travel_rad, robot.gear_ratio,
-                                       robot.geometry.wheel_radius_m, run.real_distance_m);
-    const occ::sim::EnergyBalance e = sim.energy();
-    std::printf(
-        "slip (Table D.1 method) %.4f %%, max |spring torque| %.3f N m, max |wheel slip| %.4f\n",
-        slip * 100, max_spring, max_slip);
-    std::printf(
-        "energy: in %.4f J, losses %.4f J, stored %.4f J (gravity %.4f J), residual %.3g %%\n",
-        e.in_j, e.loss_j(), e.stored_j, e.gravity_j, 100 * e.residual_j() / e.in_j);
-    if (!csv.empty()) {
-      std::ofstream f(csv);
-      f << "time_s,s_front_m,s_rear_m,tau_fl,tau_fr,tau_rr,tau_rl,spring_fl,spring_fr,spring_rr,"
-           "spring_rl,normal_fl,normal_rr";
-      // With --decompose, the full rebuild from ground truth beside the reported torque.
-      if (decompose) f << ",rebuilt_fl,rebuilt_fr,rebuilt_rr,rebuilt_rl";
-      f << '\n';
-      for (size_t k = 0; k < run.samples.size(); ++k) {
-        const auto& s = run.samples[k];
-        const auto& t = run.truths[k];
-        f << s.time_s << ',' << s.s_lead_m << ',' << s.s_trail_m;
-        for (double x : s.wheel_torque_nm) f << ',' << x;
-        for (double x : t.spring_torque_nm) f << ',' << x;
-        f << ',' << t.normal_force_n[0] << ',' << t.normal_force_n[2];
-        if (decompose) {
-          for (double x : terms.back()[k].wheel_torque_nm) f << ',' << x;
-        }
-        f << '\n';
-      }
-    }
+    Run(flags);
   } catch (const std::exception& e) {
     std::cerr << "occ_bench_sim: " << e.what() << "\n";
     return 2;
