@@ -10,6 +10,9 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "common/config.h"
 #include "common/node.h"
@@ -31,92 +34,107 @@ std::string Timestamp() {
 
 std::string SelfDir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Spawns and supervises an OCC process graph"};
+struct Flags {
   std::string graph_file, host, run_dir, lcm_url, emit_dir;
   bool allow_shared = false, no_isolation = false, no_record = false;
   double status_s = isatty(STDOUT_FILENO) ? 1.0 : 0.0;
-  app.add_option("graph", graph_file, "graph file, e.g. config/graphs/sim.yaml")
+  std::vector<std::string> sets;
+};
+
+void AddFlags(CLI::App& app, Flags* f) {
+  app.add_option("graph", f->graph_file, "graph file, e.g. config/graphs/sim.yaml")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--host", host, "start only the nodes of this host");
-  app.add_option("--run-dir", run_dir, "folder for logs and the recording (default out/runs/...)");
-  app.add_option("--lcm-url", lcm_url, "override the graph's LCM URL");
-  app.add_option("--status-interval-s", status_s, "status table period (0 = events only)");
-  app.add_flag("--no-record", no_record,
+  app.add_option("--host", f->host, "start only the nodes of this host");
+  app.add_option("--run-dir", f->run_dir,
+                 "folder for logs and the recording (default out/runs/...)");
+  app.add_option("--lcm-url", f->lcm_url, "override the graph's LCM URL");
+  app.add_option("--status-interval-s", f->status_s, "status table period (0 = events only)");
+  app.add_flag("--no-record", f->no_record,
                "do not record (lcm-logger: run.lcmlog; occ_record: control.lcmlog)");
-  app.add_flag("--no-isolation", no_isolation,
+  app.add_flag("--no-isolation", f->no_isolation,
                "do not create a private network namespace for a simulator graph");
-  app.add_flag("--allow-shared-network", allow_shared,
+  app.add_flag("--allow-shared-network", f->allow_shared,
                "let a simulator graph run on a shared network (can reach real robots!)");
-  std::vector<std::string> sets;
-  app.add_option("--set", sets, "override a graph variable: NAME=VALUE (repeatable)");
-  app.add_option("--emit-systemd", emit_dir,
+  app.add_option("--set", f->sets, "override a graph variable: NAME=VALUE (repeatable)");
+  app.add_option("--emit-systemd", f->emit_dir,
                  "write systemd units for --host's nodes to DIR and exit");
-  CLI11_PARSE(app, argc, argv);
+}
 
-  occ::launch::Graph graph;
+// The graph with the --set variables and --lcm-url applied; nothing (after an error message)
+// where a --set is malformed or the graph does not load.
+std::optional<occ::launch::Graph> LoadGraphWithFlags(const Flags& flags) {
   occ::launch::Vars vars;
-  for (const auto& kv : sets) {
+  for (const auto& kv : flags.sets) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
       std::fprintf(stderr, "occ_launch: --set %s: expected NAME=VALUE\n", kv.c_str());
-      return 2;
+      return std::nullopt;
     }
     vars[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
+  occ::launch::Graph graph;
   try {
-    graph = occ::launch::LoadGraph(graph_file, vars);
+    graph = occ::launch::LoadGraph(flags.graph_file, vars);
   } catch (const occ::ConfigError& e) {
     std::fprintf(stderr, "occ_launch: %s\n", e.what());
-    return 2;
+    return std::nullopt;
   }
-  const std::string bin_dir = SelfDir();
-  const std::string repo_dir = fs::current_path().string();
-  if (!lcm_url.empty()) graph.lcm_url = lcm_url;
+  if (!flags.lcm_url.empty()) graph.lcm_url = flags.lcm_url;
+  return graph;
+}
 
-  if (!emit_dir.empty()) {
-    fs::create_directories(emit_dir);
-    for (const auto& p : occ::launch::EmitSystemdUnits(graph, host, emit_dir, repo_dir, bin_dir)) {
-      std::printf("wrote %s\n", p.c_str());
-    }
-    return 0;
+int EmitSystemd(const occ::launch::Graph& graph, const Flags& flags, const std::string& repo_dir,
+                const std::string& bin_dir) {
+  fs::create_directories(flags.emit_dir);
+  for (const auto& p :
+       occ::launch::EmitSystemdUnits(graph, flags.host, flags.emit_dir, repo_dir, bin_dir)) {
+    std::printf("wrote %s\n", p.c_str());
   }
+  return 0;
+}
 
-  if (graph.HasSimulator() && !occ::launch::InPrivateNetwork()) {
-    if (getenv("OCC_ISOLATED") != nullptr) {
-      std::fprintf(stderr, "occ_launch: could not create a private network namespace\n");
-      return 2;
-    }
-    if (!no_isolation) {
-      std::vector<std::string> self(argv, argv + argc);
-      self[0] = bin_dir + "/occ_launch";
-      const std::string why = occ::launch::ReexecIsolated(self);
-      std::fprintf(stderr, "occ_launch: %s\n", why.c_str());
-      return 2;
-    }
-    if (!allow_shared) {
-      std::fprintf(stderr,
-                   "occ_launch: refusing to run simulator graph %s on the shared network "
-                   "(LCM URL %s): a simulation must never be able to command a real robot. "
-                   "Drop --no-isolation, or pass --allow-shared-network if you mean it.\n",
-                   graph.file.c_str(), graph.lcm_url.c_str());
-      return 2;
-    }
+// A simulator graph outside a private network namespace re-executes itself inside one, or
+// runs on the shared network only with --no-isolation and --allow-shared-network. Returns
+// true where this process may go on; otherwise it has printed why.
+bool IsolatedEnough(const occ::launch::Graph& graph, const Flags& flags, int argc, char** argv,
+                    const std::string& bin_dir) {
+  if (!graph.HasSimulator() || occ::launch::InPrivateNetwork()) return true;
+  if (getenv("OCC_ISOLATED") != nullptr) {
+    std::fprintf(stderr, "occ_launch: could not create a private network namespace\n");
+    return false;
   }
+  if (!flags.no_isolation) {
+    std::vector<std::string> self(argv, argv + argc);
+    self[0] = bin_dir + "/occ_launch";
+    const std::string why = occ::launch::ReexecIsolated(self);
+    std::fprintf(stderr, "occ_launch: %s\n", why.c_str());
+    return false;
+  }
+  if (!flags.allow_shared) {
+    std::fprintf(stderr,
+                 "occ_launch: refusing to run simulator graph %s on the shared network "
+                 "(LCM URL %s): a simulation must never be able to command a real robot. "
+                 "Drop --no-isolation, or pass --allow-shared-network if you mean it.\n",
+                 graph.file.c_str(), graph.lcm_url.c_str());
+    return false;
+  }
+  return true;
+}
 
-  if (run_dir.empty()) run_dir = "out/runs/" + Timestamp() + "-" + graph.name;
+int Supervise(const occ::launch::Graph& graph, const Flags& flags, const std::string& repo_dir,
+              const std::string& bin_dir) {
+  const std::string run_dir =
+      flags.run_dir.empty() ? "out/runs/" + Timestamp() + "-" + graph.name : flags.run_dir;
   fs::create_directories(run_dir);
   occ::launch::SupervisorOptions opt;
   opt.repo_dir = repo_dir;
   opt.bin_dir = bin_dir;
   opt.run_dir = fs::absolute(run_dir).string();
-  opt.host = host;
+  opt.host = flags.host;
   opt.lcm_url = graph.lcm_url;
-  opt.status_period_s = status_s;
-  if (!no_record) {
+  opt.status_period_s = flags.status_s;
+  if (!flags.no_record) {
     opt.logger = fs::path(OCC_LCM_BIN_DIR) / "lcm-logger";
   }
   std::printf("[launch] graph %s, run folder %s, LCM %s%s\n", graph.name.c_str(),
@@ -124,4 +142,20 @@ int main(int argc, char** argv) {
               occ::launch::InPrivateNetwork() ? " (private network namespace)" : "");
   occ::launch::Supervisor supervisor(graph, opt);
   return supervisor.Run(occ::InstallStopSignals());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Spawns and supervises an OCC process graph"};
+  Flags flags;
+  AddFlags(app, &flags);
+  CLI11_PARSE(app, argc, argv);
+  const std::optional<occ::launch::Graph> graph = LoadGraphWithFlags(flags);
+  if (!graph) return 2;
+  const std::string bin_dir = SelfDir();
+  const std::string repo_dir = fs::current_path().string();
+  if (!flags.emit_dir.empty()) return EmitSystemd(*graph, flags, repo_dir, bin_dir);
+  if (!IsolatedEnough(*graph, flags, argc, argv, bin_dir)) return 2;
+  return Supervise(*graph, flags, repo_dir, bin_dir);
 }
