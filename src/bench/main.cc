@@ -109,6 +109,13 @@ int Run(const Flags& flags, const std::string& bin_dir) {
   return 0;
 }
 
+// An option shown with its default in --help and checked by `check`.
+template <typename T>
+void AddChecked(CLI::App& app, const std::string& name, T& value, const std::string& help,
+                const CLI::Validator& check) {
+  app.add_option(name, value, help)->capture_default_str()->check(check);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,40 +124,27 @@ int main(int argc, char** argv) {
       "stages, simulator and lockstep speed, kinematics build time, CPU/RSS per process. "
       "Runs in a private network namespace."};
   Flags flags;
-  app.add_option("--repo", flags.repo, "checkout with config/ and sim/tracks/")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
+  AddChecked(app, "--repo", flags.repo, "checkout with config/ and sim/tracks/",
+             CLI::ExistingDirectory);
   app.add_option("--out", flags.out, "JSON figures; child logs go to its folder's logs/")
       ->capture_default_str();
-  app.add_option("--rates-hz", flags.rates_hz, "tick rates of the latency runs")
-      ->capture_default_str()
-      ->check(CLI::Range(10.0, 5000.0));
-  app.add_option("--ticks", flags.ticks, "measured ticks per chain and rate")
-      ->capture_default_str()
-      ->check(CLI::Range(10, 1000000));
-  app.add_option("--block", flags.block_ticks, "ticks per block; the two chains alternate")
-      ->capture_default_str()
-      ->check(CLI::Range(10, 100000));
-  app.add_option("--warmup-s", flags.warmup_s, "unmeasured ticks per chain and rate [s]")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60.0));
-  app.add_option("--composition-ticks", flags.composition_ticks,
-                 "in-process ticks on the reference track (0 = to its end)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--sim-s", flags.sim_s, "simulated seconds per physics run")
-      ->capture_default_str()
-      ->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--sim-repeats", flags.sim_repeats, "physics runs (median)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--kinematics-repeats", flags.kinematics_repeats, "table builds (median)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  app.add_option("--lockstep-s", flags.lockstep_s,
-                 "simulated seconds of each lockstep graph run (0 = skip)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 3600.0));
+  AddChecked(app, "--rates-hz", flags.rates_hz, "tick rates of the latency runs",
+             CLI::Range(10.0, 5000.0));
+  AddChecked(app, "--ticks", flags.ticks, "measured ticks per chain and rate",
+             CLI::Range(10, 1000000));
+  AddChecked(app, "--block", flags.block_ticks, "ticks per block; the two chains alternate",
+             CLI::Range(10, 100000));
+  AddChecked(app, "--warmup-s", flags.warmup_s, "unmeasured ticks per chain and rate [s]",
+             CLI::Range(0.0, 60.0));
+  AddChecked(app, "--composition-ticks", flags.composition_ticks,
+             "in-process ticks on the reference track (0 = to its end)", CLI::NonNegativeNumber);
+  AddChecked(app, "--sim-s", flags.sim_s, "simulated seconds per physics run",
+             CLI::Range(0.1, 3600.0));
+  AddChecked(app, "--sim-repeats", flags.sim_repeats, "physics runs (median)", CLI::Range(1, 1000));
+  AddChecked(app, "--kinematics-repeats", flags.kinematics_repeats, "table builds (median)",
+             CLI::Range(1, 100000));
+  AddChecked(app, "--lockstep-s", flags.lockstep_s,
+             "simulated seconds of each lockstep graph run (0 = skip)", CLI::Range(0.0, 3600.0));
   app.add_option("--lockstep-graph", flags.lockstep_graphs,
                  "graphs run in lockstep (relative to --repo; missing ones are skipped)")
       ->capture_default_str();
