@@ -1,28 +1,20 @@
 #include "canopen/cia402.h"
 
-namespace occ::canopen::cia402 {
+#include <array>
 
-const char* ToString(State s) {
-  switch (s) {
-    case State::kNotReadyToSwitchOn:
-      return "not-ready-to-switch-on";
-    case State::kSwitchOnDisabled:
-      return "switch-on-disabled";
-    case State::kReadyToSwitchOn:
-      return "ready-to-switch-on";
-    case State::kSwitchedOn:
-      return "switched-on";
-    case State::kOperationEnabled:
-      return "operation-enabled";
-    case State::kQuickStopActive:
-      return "quick-stop-active";
-    case State::kFaultReactionActive:
-      return "fault-reaction-active";
-    case State::kFault:
-      return "fault";
-  }
-  return "?";
-}
+#include "canopen/enum_names.h"
+
+namespace occ::canopen::cia402 {
+namespace {
+
+// In the order of State.
+constexpr std::array<const char*, 8> kStateNames = {
+    "not-ready-to-switch-on", "switch-on-disabled", "ready-to-switch-on",    "switched-on",
+    "operation-enabled",      "quick-stop-active",  "fault-reaction-active", "fault"};
+
+}  // namespace
+
+const char* ToString(State s) { return EnumName(s, kStateNames, "?"); }
 
 State DecodeStatusword(uint16_t s) {
   // Masks and values of CiA 402-2 Table 30.

@@ -25,6 +25,7 @@ inline constexpr uint16_t kErrorCode = 0x603F;
 inline constexpr uint16_t kMotorVoltage = 0x2010;
 inline constexpr int8_t kModeCyclicSyncVelocity = 9;
 
+// Names in ToString (cia402.cc), in this order.
 enum class State {
   kNotReadyToSwitchOn,
   kSwitchOnDisabled,

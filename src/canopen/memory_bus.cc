@@ -1,26 +1,20 @@
 #include "canopen/memory_bus.h"
 
 #include <algorithm>
+#include <array>
+
+#include "canopen/enum_names.h"
 
 namespace occ::canopen {
+namespace {
 
-const char* ToString(BusState s) {
-  switch (s) {
-    case BusState::kErrorActive:
-      return "error-active";
-    case BusState::kErrorWarning:
-      return "error-warning";
-    case BusState::kErrorPassive:
-      return "error-passive";
-    case BusState::kBusOff:
-      return "bus-off";
-    case BusState::kStopped:
-      return "stopped";
-    case BusState::kUnknown:
-      return "unknown";
-  }
-  return "unknown";
-}
+// In the order of BusState.
+constexpr std::array<const char*, 6> kBusStateNames = {
+    "error-active", "error-warning", "error-passive", "bus-off", "stopped", "unknown"};
+
+}  // namespace
+
+const char* ToString(BusState s) { return EnumName(s, kBusStateNames, "unknown"); }
 
 MemoryEndpoint::~MemoryEndpoint() { bus_->Detach(this); }
 

@@ -18,6 +18,7 @@ enum class SendResult {
 };
 
 // Controller state as reported by the interface (linux/can/netlink.h CAN_STATE_*).
+// Names in ToString (memory_bus.cc), in this order.
 enum class BusState { kErrorActive, kErrorWarning, kErrorPassive, kBusOff, kStopped, kUnknown };
 const char* ToString(BusState s);
 

@@ -1,9 +1,11 @@
 #include "motor_bridge/motor_bridge.h"
 
+#include <array>
 #include <cmath>
 
 #include "canopen/codec.h"
 #include "canopen/drive_profile.h"
+#include "canopen/enum_names.h"
 #include "canopen/pdo.h"
 #include "common/motor_status.h"
 
@@ -22,24 +24,13 @@ constexpr uint32_t kCanErrBusOff = 0x00000040U;
 constexpr uint32_t kCanErrRestarted = 0x00000100U;
 // A drive that faults again right after a reset is not reset in a tight loop.
 constexpr int64_t kFaultResetIntervalUs = 200000;
+// In the order of DrivePhase.
+constexpr std::array<const char*, 5> kDrivePhaseNames = {"booting", "configuring", "starting",
+                                                         "running", "lost"};
 
 }  // namespace
 
-const char* ToString(DrivePhase p) {
-  switch (p) {
-    case DrivePhase::kBooting:
-      return "booting";
-    case DrivePhase::kConfiguring:
-      return "configuring";
-    case DrivePhase::kStarting:
-      return "starting";
-    case DrivePhase::kRunning:
-      return "running";
-    case DrivePhase::kLost:
-      return "lost";
-  }
-  return "?";
-}
+const char* ToString(DrivePhase p) { return canopen::EnumName(p, kDrivePhaseNames, "?"); }
 
 MotorBridge::MotorBridge(const MotorBridgeConfig& config, canopen::FrameTransport& bus)
     : config_(config),

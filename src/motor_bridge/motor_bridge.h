@@ -45,6 +45,7 @@ struct MotorState {
   std::array<int32_t, 4> status{};  // common/motor_status.h
 };
 
+// Names in ToString (motor_bridge.cc), in this order.
 enum class DrivePhase { kBooting, kConfiguring, kStarting, kRunning, kLost };
 const char* ToString(DrivePhase p);
 

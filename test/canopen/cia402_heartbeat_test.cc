@@ -142,5 +142,29 @@ TEST(MemoryBus, DeliversToOthersInOrderNeverToSender) {
   EXPECT_FALSE(b->Receive());
 }
 
+// The names go into logs and into the bridge's status message (drive state, bus state).
+TEST(Names, EveryStateAndBusStateKeepsItsName) {
+  EXPECT_STREQ(ToString(State::kNotReadyToSwitchOn), "not-ready-to-switch-on");
+  EXPECT_STREQ(ToString(State::kSwitchOnDisabled), "switch-on-disabled");
+  EXPECT_STREQ(ToString(State::kReadyToSwitchOn), "ready-to-switch-on");
+  EXPECT_STREQ(ToString(State::kSwitchedOn), "switched-on");
+  EXPECT_STREQ(ToString(State::kOperationEnabled), "operation-enabled");
+  EXPECT_STREQ(ToString(State::kQuickStopActive), "quick-stop-active");
+  EXPECT_STREQ(ToString(State::kFaultReactionActive), "fault-reaction-active");
+  EXPECT_STREQ(ToString(State::kFault), "fault");
+  EXPECT_STREQ(ToString(BusState::kErrorActive), "error-active");
+  EXPECT_STREQ(ToString(BusState::kErrorWarning), "error-warning");
+  EXPECT_STREQ(ToString(BusState::kErrorPassive), "error-passive");
+  EXPECT_STREQ(ToString(BusState::kBusOff), "bus-off");
+  EXPECT_STREQ(ToString(BusState::kStopped), "stopped");
+  EXPECT_STREQ(ToString(BusState::kUnknown), "unknown");
+}
+
+TEST(Names, AValueOutsideTheEnumGetsTheFallback) {
+  EXPECT_STREQ(ToString(static_cast<State>(8)), "?");
+  EXPECT_STREQ(ToString(static_cast<State>(-1)), "?");
+  EXPECT_STREQ(ToString(static_cast<BusState>(6)), "unknown");
+}
+
 }  // namespace
 }  // namespace occ::canopen

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "canopen/bus_load.h"
+#include "motor_bridge/motor_bridge.h"
 #include "motor_bridge/motor_bridge_config.h"
 
 namespace occ::motor_bridge {
@@ -51,6 +52,16 @@ TEST(BusLoad, FourDrivesAt500HzAnd1kHz) {
   l = canopen::ComputeBusLoad(CyclicFrames(c), c.bitrate_bit_s);
   EXPECT_NEAR(l.nominal_percent, 126.75, 1e-9);
   EXPECT_NEAR(l.worst_percent, 153.45, 1e-9);
+}
+
+// The names go into the bridge's status message (drive_phase).
+TEST(DrivePhase, EveryPhaseKeepsItsName) {
+  EXPECT_STREQ(ToString(DrivePhase::kBooting), "booting");
+  EXPECT_STREQ(ToString(DrivePhase::kConfiguring), "configuring");
+  EXPECT_STREQ(ToString(DrivePhase::kStarting), "starting");
+  EXPECT_STREQ(ToString(DrivePhase::kRunning), "running");
+  EXPECT_STREQ(ToString(DrivePhase::kLost), "lost");
+  EXPECT_STREQ(ToString(static_cast<DrivePhase>(5)), "?");
 }
 
 }  // namespace
