@@ -5,14 +5,10 @@
 #include <cmath>
 #include <thread>
 
-#include "occ/obstacle_t.hpp"
-
 namespace occ::sim {
 
 SimNode::SimNode(lcm::LCM* lcm, Simulator* sim, const SimNodeOptions& options)
-    : lcm_(lcm), sim_(sim), options_(options) {
-  edges_ = CornerEdges(sim->path(), sim->robot().geometry.wheel_distance_m);
-  announced_.assign(sim->track().obstacles.size(), false);
+    : lcm_(lcm), sim_(sim), options_(options), announcer_(*sim, "track:" + options.track_name) {
   Subscribe<occ::motor_cmd_t>(*lcm_, channel::kMotorCmd, kControlQueue,
                               [this](const occ::motor_cmd_t& m) { OnCommand(m); });
   counters_.ready = true;
@@ -24,7 +20,7 @@ void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
   const MotorCommand c = FromLcm(msg);
   for (double v : c.velocity_rad_s) {
     if (!std::isfinite(v)) {
-      // Rejected here and counted; the drives keep their previous targets (STYLE.md 6).
+      // Rejected here and counted; the drives keep their previous targets (docs/STYLE.md 6).
       ++counters_.rejected;
       int64_t suppressed = 0;
       if (log_throttle_.Allow(&suppressed)) {
@@ -45,34 +41,16 @@ void SimNode::PublishTick() {
   // The tick's announcement goes out before the tick itself: the motor state starts the
   // cascade, and feedforward must hold the announcement when that tick's plan reaches it
   // (one hop against three), or a stall here would apply it a tick late.
-  if (options_.announce_obstacles) AnnounceObstacles(truth);
+  if (options_.announce_obstacles) {
+    for (const occ::obstacle_t& m : announcer_.Due(truth, r.utime_us, r.seq)) {
+      lcm_->publish(channel::kObstacle, &m);
+    }
+  }
   const occ::motor_state_t state = ToLcm(r);
   lcm_->publish(channel::kMotorState, &state);
   const occ::sim_truth_t t = ToLcm(truth, sim_->energy(), r.utime_us, r.seq);
   lcm_->publish(channel::kSimTruth, &t);
   counters_.last_seq = r.seq;
-}
-
-void SimNode::AnnounceObstacles(const Truth& truth) {
-  const auto& obstacles = sim_->track().obstacles;
-  for (size_t k = 0; k < obstacles.size(); ++k) {
-    const ObstacleAnnouncement& o = obstacles[k];
-    if (announced_[k] || o.edge >= static_cast<int>(edges_.size())) continue;
-    const double distance = edges_[o.edge].begin_s_m - truth.s_front_m;
-    if (distance > o.announce_distance_m) continue;
-    occ::obstacle_t m;
-    m.utime = sim_->sensors().utime_us;
-    m.seq = obstacle_seq_++;
-    m.source = "track:" + options_.track_name;
-    m.kind = o.kind;
-    m.gamma_deg = o.gamma_deg;
-    m.size_m = o.size_m;
-    m.spec = o.kind == "spec" ? o.spec : sim_->track().spec;
-    m.distance_m = std::max(0.0, distance);
-    m.direction = 1;
-    lcm_->publish(channel::kObstacle, &m);
-    announced_[k] = true;
-  }
 }
 
 void SimNode::PublishHealth(bool force) {

@@ -1,4 +1,4 @@
-// The simulator behind the motor bridge's LCM interface (DESIGN.md §3).
+// The simulator behind the motor bridge's LCM interface (docs/DESIGN.md §3).
 //
 //   OCC_MOTOR_CMD (seq k) --> Simulator::Step --> OCC_MOTOR_STATE (seq k+1)
 //                                             --> OCC_SIM_TRUTH, OCC_OBSTACLE (track), OCC_HEALTH
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/node.h"
+#include "sim/node/announcer.h"
 #include "sim/node/sim_lcm.h"
 #include "sim/physics/simulator.h"
 
@@ -40,7 +41,6 @@ class SimNode {
  private:
   void OnCommand(const occ::motor_cmd_t& msg);
   void PublishTick();
-  void AnnounceObstacles(const Truth& truth);
   void PublishHealth(bool force);
   bool Done() const;
   bool WaitForCommand(int64_t seq, const std::atomic<bool>& stop);
@@ -51,9 +51,7 @@ class SimNode {
   HealthCounters counters_;
   MotorCommand command_;  // newest accepted command
   int64_t timeouts_ = 0;
-  int64_t obstacle_seq_ = 0;
-  std::vector<bool> announced_;
-  std::vector<EdgeSpan> edges_;
+  ObstacleAnnouncer announcer_;
   int64_t next_health_us_ = 0;
   Throttle log_throttle_;
 };

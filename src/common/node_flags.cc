@@ -5,9 +5,10 @@
 namespace occ {
 
 void AddLcmQueueFlag(CLI::App& app, int* capacity) {
-  app.add_option("--lcm-queue", *capacity,
-                 "capacity of each input subscription's queue (1: docs/DESIGN.md §3; a replay, which "
-                 "has no back-pressure, raises it: tools/replay.py)")
+  app.add_option(
+         "--lcm-queue", *capacity,
+         "capacity of each input subscription's queue (1: docs/DESIGN.md §3; a replay, which "
+         "has no back-pressure, raises it: tools/replay.py)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
 }

@@ -12,6 +12,7 @@
 #include "occ/obstacle_t.hpp"
 #include "occ/teleop_t.hpp"
 #include "planar_control/planar_lcm.h"
+#include "sim/node/announcer.h"
 #include "sim/node/sim_lcm.h"
 
 namespace occ::compose {
@@ -42,12 +43,10 @@ struct Composition::Impl {
         drivetrain(c.drivetrain, c.drivetrain_model),
         planar(c.planar),
         feedforward(c.feedforward),
-        feedback(c.feedback) {
-    edges = sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m);
-    announced.assign(c.track.obstacles.size(), false);
-  }
+        feedback(c.feedback),
+        announcer(sim, "track:" + sim.track().source_file, c.announced_angle_error_deg) {}
 
-  void Announce(const sim::Truth& truth, int64_t utime);
+  void Announce(const sim::Truth& truth, int64_t utime, int64_t seq);
   const TickRecord& Answer();
   void Advance();
 
@@ -57,35 +56,15 @@ struct Composition::Impl {
   planar::PlanarController planar;
   ff::FeedforwardController feedforward;
   feedback::FeedbackController feedback;
-  std::vector<sim::EdgeSpan> edges;
-  std::vector<bool> announced;
-  int64_t obstacle_seq = 0;
+  sim::ObstacleAnnouncer announcer;
   int64_t rejected_announcements = 0;
   int64_t last_plan_utime = -1;  // feedforward node: dt from plan utimes
-  int64_t last_tick_utime = -1;  // planar node: dt from tick utimes
   TickRecord record;
 };
 
-// As the simulator node announces the track's obstacles (sim/node/sim_node.cc), with the
-// configured error on the announced angle.
-void Composition::Impl::Announce(const sim::Truth& truth, int64_t utime) {
-  const auto& obstacles = sim.track().obstacles;
-  for (size_t k = 0; k < obstacles.size(); ++k) {
-    const sim::ObstacleAnnouncement& o = obstacles[k];
-    if (announced[k] || o.edge >= static_cast<int>(edges.size())) continue;
-    const double distance = edges[o.edge].begin_s_m - truth.s_front_m;
-    if (distance > o.announce_distance_m) continue;
-    occ::obstacle_t m;
-    m.utime = utime;
-    m.seq = obstacle_seq++;
-    m.source = "track:" + sim.track().source_file;
-    m.kind = o.kind;
-    m.gamma_deg = o.gamma_deg + config.announced_angle_error_deg;
-    m.size_m = o.size_m;
-    m.spec = o.kind == "spec" ? o.spec : sim.track().spec;
-    m.distance_m = std::max(0.0, distance);
-    m.direction = 1;
-    announced[k] = true;
+// The announcements due at this tick, handed to feedforward as its node takes them.
+void Composition::Impl::Announce(const sim::Truth& truth, int64_t utime, int64_t seq) {
+  for (const occ::obstacle_t& m : announcer.Due(truth, utime, seq)) {
     if (config.stages.feedforward && !feedforward.Announce(ff::FromLcm(m)).empty()) {
       ++rejected_announcements;
     }
@@ -98,7 +77,7 @@ const TickRecord& Composition::Impl::Answer() {
   r.truth = sim.truth();
   r.motor_state = sim::ToLcm(readings);
   const int64_t seq = r.motor_state.seq, utime = r.motor_state.utime;
-  if (config.announce_obstacles) Announce(r.truth, utime);
+  if (config.announce_obstacles) Announce(r.truth, utime, seq);
 
   // drivetrain node: OCC_MOTOR_STATE -> OCC_WHEEL_STATE (and a hold command if stale)
   const drivetrain::TickResult tick = drivetrain.OnMotorState(drivetrain::FromLcm(r.motor_state));
@@ -107,13 +86,12 @@ const TickRecord& Composition::Impl::Answer() {
   // teleop (mission on the tick clock) and planar control: a command stamped with this tick
   occ::teleop_t teleop{};
   teleop.utime = utime;
+  teleop.tick_seq = seq;
   teleop.linear_speed_m_s = config.speed_m_s;
   teleop.deadman = true;
   teleop.source = "mission";
   planar.SetCommand(planar::FromLcm(teleop), utime);
-  const double planar_dt = last_tick_utime < 0 ? 0.0 : 1e-6 * (utime - last_tick_utime);
-  last_tick_utime = utime;
-  r.plan = planar::ToLcm(planar.Step(utime, planar_dt), seq, utime);
+  r.plan = planar::ToLcm(planar.Step(utime), seq, utime);
 
   occ::wheel_speeds_t setpoint = r.plan;
   if (config.stages.feedforward) {

@@ -8,63 +8,52 @@
 
 namespace occ::drivetrain {
 
+namespace {
+
+TickJoinOptions JoinOptions(const DrivetrainConfig& config) {
+  TickJoinOptions o;
+  o.wait_s = config.setpoint_sync_wait_s;
+  o.lag = 1;  // tick k waits for the set-point of the tick before
+  o.queue_ticks = true;
+  return o;
+}
+
+}  // namespace
+
 DrivetrainNode::DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config,
                                const DrivetrainModel& model, const std::string& setpoint_channel,
                                int queue_capacity)
-    : lcm_(lcm), manager_(config, model), setpoint_channel_(setpoint_channel) {
+    : lcm_(lcm),
+      manager_(config, model),
+      setpoint_channel_(setpoint_channel),
+      join_(
+          JoinOptions(config), [this](const occ::motor_state_t& m) { HandleTick(m); },
+          [this](int64_t seq, Missing why) {
+            ++counters_.dropped;
+            spdlog::warn("drivetrain: tick {} handled without the set-point of tick {} ({})", seq,
+                         last_tick_seq_, ToString(why));
+          }) {
   // Ready once configured and subscribed (the tick source may wait for it); holding
   // until set-points arrive.
   counters_.ready = true;
   counters_.state = "hold (waiting for ticks)";
-  sync_ = config.setpoint_sync_wait_s > 0.0;
   Subscribe<occ::motor_state_t>(lcm_, channel::kMotorState, queue_capacity,
-                                [this](const occ::motor_state_t& m) { OnMotorState(m); });
-  Subscribe<occ::wheel_speeds_t>(lcm_, setpoint_channel_, queue_capacity,
-                                 [this](const occ::wheel_speeds_t& m) { OnSetpoint(m); });
-}
-
-void DrivetrainNode::OnMotorState(const occ::motor_state_t& msg) {
-  ++counters_.received;
-  if (waiting_.empty() && ReadyForTick()) {
-    HandleTick(msg);
-    return;
-  }
-  if (waiting_.empty()) {
-    waiting_deadline_us_ =
-        MonotonicUs() + static_cast<int64_t>(1e6 * manager_.config().setpoint_sync_wait_s);
-  }
-  waiting_.push_back(msg);
-}
-
-bool DrivetrainNode::ReadyForTick() const {
-  return !sync_ || last_tick_seq_ < 0 || last_setpoint_seq_ >= last_tick_seq_;
-}
-
-void DrivetrainNode::HandleReadyTicks() {
-  while (!waiting_.empty() && ReadyForTick()) {
-    const occ::motor_state_t tick = waiting_.front();
-    waiting_.pop_front();
-    HandleTick(tick);
-    waiting_deadline_us_ =
-        MonotonicUs() + static_cast<int64_t>(1e6 * manager_.config().setpoint_sync_wait_s);
-  }
-}
-
-void DrivetrainNode::OnWall(int64_t now_us) {
-  if (waiting_.empty() || now_us < waiting_deadline_us_) return;
-  spdlog::warn(
-      "drivetrain: no set-point for tick {} within {} ms: handling tick {} and no longer "
-      "waiting for set-points",
-      last_tick_seq_, 1e3 * manager_.config().setpoint_sync_wait_s, waiting_.front().seq);
-  sync_ = false;
-  ++counters_.dropped;
-  HandleReadyTicks();
+                                [this](const occ::motor_state_t& m) {
+                                  ++counters_.received;
+                                  join_.AddTick(m, m.seq, MonotonicUs());
+                                });
+  Subscribe<occ::wheel_speeds_t>(
+      lcm_, setpoint_channel_, queue_capacity, [this](const occ::wheel_speeds_t& m) {
+        ++counters_.received;
+        join_.AddInput(
+            m.seq, true, [this, m] { HandleSetpoint(m); }, MonotonicUs());
+      });
 }
 
 void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
   const int64_t t0 = MonotonicUs();
   if (last_tick_seq_ >= 0 && msg.seq > last_tick_seq_ + 1) {
-    counters_.dropped += msg.seq - last_tick_seq_ - 1;
+    counters_.dropped += msg.seq - last_tick_seq_ - 1;  // ticks lost before they came here
   }
   last_tick_seq_ = msg.seq;
   const TickResult r = manager_.OnMotorState(FromLcm(msg));
@@ -89,16 +78,6 @@ void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
   counters_.state = manager_.holding() ? "hold" : "running";
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
-}
-
-void DrivetrainNode::OnSetpoint(const occ::wheel_speeds_t& msg) {
-  ++counters_.received;
-  HandleSetpoint(msg);
-  last_setpoint_seq_ = std::max(last_setpoint_seq_, msg.seq);
-  if (!sync_ && manager_.config().setpoint_sync_wait_s > 0.0 && msg.seq >= last_tick_seq_) {
-    sync_ = true;  // the set-points have caught up with the ticks again
-  }
-  HandleReadyTicks();
 }
 
 void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {

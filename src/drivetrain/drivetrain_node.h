@@ -3,21 +3,20 @@
 //   OCC_MOTOR_CMD for the tick; set-point channel -> OCC_MOTOR_CMD (seq/utime of the
 //   set-point).
 //
-// Lockstep (setpoint_sync_wait_s > 0): a motor tick is handled once the set-point of the
-// tick handled before it has come, as the simulator's lockstep orders them anyway, at most
-// setpoint_sync_wait_s of wall time. In a replay the log player sends ticks on its own
-// clock and runs ahead of the cascade after a stall; waiting keeps the newest tick, which
-// the hold and a set-point's staleness are judged against, the same as in the recorded
-// run. A tick whose wait expires is handled, counted as dropped, and the node stops
-// waiting until a set-point for the newest handled tick comes (a dead cascade then holds
-// in tick time as usual, after one wait).
+// Join (common/tick_join.h): ticks come from outside the cascade (the bridge, the
+// simulator, a log player), so they queue. With setpoint_sync_wait_s > 0 (lockstep) a
+// motor tick is handled once the set-point answering the tick handled before it has come,
+// at most setpoint_sync_wait_s of wall time, as the simulator's lockstep orders them
+// anyway: in a replay the log player runs ahead of the cascade after a stall, and waiting
+// keeps the newest tick, which the hold and a set-point's staleness are judged against,
+// the same as in the recorded run. Set-points are handled on arrival.
 #pragma once
 
-#include <deque>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
 #include "common/node.h"
+#include "common/tick_join.h"
 #include "drivetrain/drivetrain_manager.h"
 #include "occ/motor_state_t.hpp"
 #include "occ/wheel_speeds_t.hpp"
@@ -36,17 +35,13 @@ class DrivetrainNode {
   const HealthCounters& counters() const { return counters_; }
 
   // Handles the waiting ticks if their wait has expired at monotonic time `now_us`.
-  void OnWall(int64_t now_us);
+  void OnWall(int64_t now_us) { join_.OnWall(now_us); }
   // Monotonic time at which OnWall() must run next, or -1 if no tick waits.
-  int64_t deadline_us() const { return waiting_.empty() ? -1 : waiting_deadline_us_; }
-  size_t waiting() const { return waiting_.size(); }
+  int64_t deadline_us() const { return join_.deadline_us(); }
+  size_t waiting() const { return join_.waiting(); }
 
  private:
-  void OnMotorState(const occ::motor_state_t& msg);
   void HandleTick(const occ::motor_state_t& msg);
-  void HandleReadyTicks();
-  bool ReadyForTick() const;
-  void OnSetpoint(const occ::wheel_speeds_t& msg);
   void HandleSetpoint(const occ::wheel_speeds_t& msg);
   void LogHold(HoldEvent event, double age_s, int64_t seq);
 
@@ -54,11 +49,8 @@ class DrivetrainNode {
   DrivetrainManager manager_;
   std::string setpoint_channel_;
   HealthCounters counters_;
-  int64_t last_tick_seq_ = -1;      // newest tick handled
-  int64_t last_setpoint_seq_ = -1;  // newest set-point received
-  bool sync_ = false;               // waiting for set-points (lockstep)
-  std::deque<occ::motor_state_t> waiting_;
-  int64_t waiting_deadline_us_ = 0;  // of the oldest waiting tick
+  TickJoin<occ::motor_state_t> join_;
+  int64_t last_tick_seq_ = -1;  // newest tick handled
   Throttle invalid_log_;
   Throttle reject_log_;
 };

@@ -6,45 +6,37 @@
 
 namespace occ::feedback {
 
+namespace {
+
+TickJoinOptions JoinOptions() {
+  TickJoinOptions o;
+  o.wait_s = -1.0;  // set-points wait for their wheel state until the next set-points
+  o.max_held = 32;
+  return o;
+}
+
+}  // namespace
+
 FeedbackNode::FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
                            std::string output_channel, int queue_capacity)
     : lcm_(lcm),
       mode_(config.mode),
       controller_(config),
-      output_channel_(std::move(output_channel)) {
+      output_channel_(std::move(output_channel)),
+      join_(JoinOptions(), [this](const occ::wheel_speeds_t& m) { Process(m); }) {
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
-                                [this](const occ::wheel_state_t& m) { OnWheelState(m); });
+                                [this](const occ::wheel_state_t& m) {
+                                  ++counters_.received;
+                                  join_.AddInput(
+                                      m.seq, true, [this, m] { Feed(m); }, MonotonicUs());
+                                });
   Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, queue_capacity,
-                                 [this](const occ::wheel_speeds_t& m) { OnSetpoint(m); });
+                                 [this](const occ::wheel_speeds_t& m) {
+                                   ++counters_.received;
+                                   join_.AddTick(m, m.seq, MonotonicUs());
+                                 });
   counters_.ready = true;
   counters_.state = "running";
-}
-
-void FeedbackNode::OnWheelState(const occ::wheel_state_t& msg) {
-  ++counters_.received;
-  if (!states_.Push(msg.seq, msg)) {
-    ++counters_.dropped;
-    return;
-  }
-  newest_state_seq_ = msg.seq;
-  if (pending_ && msg.seq >= pending_->seq) ReleasePending();
-}
-
-void FeedbackNode::OnSetpoint(const occ::wheel_speeds_t& msg) {
-  ++counters_.received;
-  ReleasePending();
-  if (newest_state_seq_ < msg.seq) {
-    pending_ = msg;
-    return;
-  }
-  Process(msg);
-}
-
-void FeedbackNode::ReleasePending() {
-  if (!pending_) return;
-  const occ::wheel_speeds_t m = *pending_;
-  pending_.reset();
-  Process(m);
 }
 
 void FeedbackNode::Feed(const occ::wheel_state_t& m) {
@@ -59,7 +51,6 @@ void FeedbackNode::Feed(const occ::wheel_state_t& m) {
 
 void FeedbackNode::Process(const occ::wheel_speeds_t& m) {
   const int64_t t0 = MonotonicUs();
-  states_.TakeUpTo(m.seq, [this](const occ::wheel_state_t& s) { Feed(s); });
   Status status;
   const Speeds in = FromLcm(m);
   const occ::wheel_speeds_t out = ToLcm(controller_.Step(in, &status));

@@ -1,17 +1,16 @@
 // Wiring of the feedback controller to LCM, for occ_feedback and occ_composed alike:
 //   OCC_WHEEL_STATE + set-points (input channel) in; corrected set-points (output
 //   channel, same seq/utime) and OCC_FB_STATUS out, one each per input set-point.
-// Wheel states wait until the set-points of their tick arrive, and set-points that
-// overtake their tick's wheel state wait for it (until the next set-points), so the
-// output does not depend on arrival timing (common/tick_buffer.h).
+// Join (common/tick_join.h): wheel states wait until the set-points of their tick arrive,
+// and set-points that overtake their tick's wheel state wait for it until the next
+// set-points, so the output does not depend on arrival timing.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
-#include <optional>
 #include <string>
 
 #include "common/node.h"
-#include "common/tick_buffer.h"
+#include "common/tick_join.h"
 #include "feedback/feedback_controller.h"
 #include "occ/wheel_speeds_t.hpp"
 #include "occ/wheel_state_t.hpp"
@@ -30,20 +29,15 @@ class FeedbackNode {
   const HealthCounters& counters() const { return counters_; }
 
  private:
-  void OnWheelState(const occ::wheel_state_t& msg);
-  void OnSetpoint(const occ::wheel_speeds_t& msg);
   void Feed(const occ::wheel_state_t& msg);
   void Process(const occ::wheel_speeds_t& msg);
-  void ReleasePending();
 
   lcm::LCM& lcm_;
   Mode mode_;
   FeedbackController controller_;
   std::string output_channel_;
   HealthCounters counters_;
-  TickBuffer<occ::wheel_state_t> states_;
-  int64_t newest_state_seq_ = -1;
-  std::optional<occ::wheel_speeds_t> pending_;
+  TickJoin<occ::wheel_speeds_t> join_;  // set-points are the ticks
   Throttle reject_log_;
   Throttle stale_log_;
 };

@@ -8,17 +8,47 @@
 
 namespace occ::ff {
 
+namespace {
+
+TickJoinOptions JoinOptions() {
+  TickJoinOptions o;
+  o.wait_s = -1.0;  // a plan waits for its wheel state until the next plan
+  o.max_held = 32;
+  return o;
+}
+
+}  // namespace
+
 FeedforwardNode::FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config,
                                  std::string input_channel, std::string output_channel,
                                  int queue_capacity)
-    : lcm_(lcm), controller_(config), output_channel_(std::move(output_channel)) {
+    : lcm_(lcm),
+      controller_(config),
+      output_channel_(std::move(output_channel)),
+      join_(JoinOptions(), [this](const occ::wheel_speeds_t& plan) { Process(plan); }) {
   Subscribe<occ::wheel_speeds_t>(lcm_, input_channel, queue_capacity,
-                                 [this](const occ::wheel_speeds_t& m) { OnPlan(m); });
+                                 [this](const occ::wheel_speeds_t& m) {
+                                   ++counters_.received;
+                                   join_.AddTick(m, m.seq, MonotonicUs());
+                                 });
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
-                                [this](const occ::wheel_state_t& m) { OnWheelState(m); });
+                                [this](const occ::wheel_state_t& m) {
+                                  ++counters_.received;
+                                  join_.AddInput(
+                                      m.seq, true,
+                                      [this, m] {
+                                        state_ = FromLcm(m);
+                                        state_utime_ = m.utime;
+                                      },
+                                      MonotonicUs());
+                                });
   // Announcements are rare and must not be lost behind one another: a longer queue.
   Subscribe<occ::obstacle_t>(lcm_, channel::kObstacle, std::max(8, queue_capacity),
-                             [this](const occ::obstacle_t& m) { OnObstacle(m); });
+                             [this](const occ::obstacle_t& m) {
+                               ++counters_.received;
+                               join_.AddInput(
+                                   m.tick_seq, false, [this, m] { Announce(m); }, MonotonicUs());
+                             });
   counters_.ready = true;
   counters_.state = "idle";
 }
@@ -27,29 +57,6 @@ void FeedforwardNode::Warn(Throttle& throttle, const std::string& text) {
   int64_t suppressed = 0;
   if (throttle.Allow(&suppressed)) {
     spdlog::warn("feedforward: {} ({} more suppressed)", text, suppressed);
-  }
-}
-
-void FeedforwardNode::OnWheelState(const occ::wheel_state_t& msg) {
-  ++counters_.received;
-  if (!states_.Push(msg.seq, msg)) {
-    ++counters_.dropped;
-    return;
-  }
-  newest_state_seq_ = msg.seq;
-  if (pending_plan_ && msg.seq >= pending_plan_->seq) {
-    const occ::wheel_speeds_t plan = *pending_plan_;
-    pending_plan_.reset();
-    Process(plan);
-  }
-}
-
-void FeedforwardNode::OnObstacle(const occ::obstacle_t& msg) {
-  ++counters_.received;
-  if (!obstacles_.Push(msg.utime, msg)) {
-    ++counters_.rejected;
-    Warn(obstacle_log_, "rejected obstacle #" + std::to_string(msg.seq) +
-                            ": not newer than the previous announcement");
   }
 }
 
@@ -66,31 +73,12 @@ void FeedforwardNode::Announce(const occ::obstacle_t& msg) {
                FeedforwardController::SpecOf(o), o.source, o.distance_m, o.direction);
 }
 
-void FeedforwardNode::OnPlan(const occ::wheel_speeds_t& msg) {
-  ++counters_.received;
-  if (pending_plan_) {  // its wheel state never came: plan it with what there is
-    const occ::wheel_speeds_t plan = *pending_plan_;
-    pending_plan_.reset();
-    Process(plan);
-  }
-  if (newest_state_seq_ < msg.seq) {
-    pending_plan_ = msg;
-    return;
-  }
-  Process(msg);
-}
-
 void FeedforwardNode::Process(const occ::wheel_speeds_t& msg) {
   const int64_t t0 = MonotonicUs();
   const double dt_s = last_plan_utime_ < 0 || msg.utime <= last_plan_utime_
                           ? 0.0
                           : 1e-6 * (msg.utime - last_plan_utime_);
   last_plan_utime_ = msg.utime;
-  states_.TakeUpTo(msg.seq, [this](const occ::wheel_state_t& m) {
-    state_ = FromLcm(m);
-    state_utime_ = m.utime;
-  });
-  obstacles_.TakeUpTo(msg.utime, [this](const occ::obstacle_t& m) { Announce(m); });
   const WheelState* state = nullptr;
   const double stale_us = 1e6 * controller_.config().stale_timeout_s;
   if (state_ && static_cast<double>(msg.utime - state_utime_) <= stale_us) {

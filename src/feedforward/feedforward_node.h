@@ -1,10 +1,11 @@
 // Wiring of feedforward to LCM: the plan (--input), OCC_WHEEL_STATE and OCC_OBSTACLE in;
 // set-points (--output) and OCC_FF_STATUS out, one each when a plan arrives, carrying
-// the plan's seq/utime. dt comes from plan utimes; handlers never throw (STYLE.md 6).
-// A plan is combined with the wheel state of its own tick and with the announcements
-// made up to its tick (common/tick_buffer.h), never with whatever arrived last; a plan
-// that overtakes its tick's wheel state waits for it (until the next plan). So the node's
-// output does not depend on arrival timing (replays are identical).
+// the plan's seq/utime. dt comes from plan utimes; handlers never throw (docs/STYLE.md 6).
+// Join (common/tick_join.h): a plan is combined with the wheel state of its own tick and
+// with the announcements made up to its tick (obstacle_t.tick_seq; one tied to no tick is
+// taken on arrival), never with whatever arrived last; a plan that overtakes its tick's
+// wheel state waits for it until the next plan. So the node's output does not depend on
+// arrival timing (replays are identical).
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -12,7 +13,7 @@
 #include <string>
 
 #include "common/node.h"
-#include "common/tick_buffer.h"
+#include "common/tick_join.h"
 #include "feedforward/feedforward_controller.h"
 #include "occ/obstacle_t.hpp"
 #include "occ/wheel_speeds_t.hpp"
@@ -32,10 +33,7 @@ class FeedforwardNode {
   const HealthCounters& counters() const { return counters_; }
 
  private:
-  void OnPlan(const occ::wheel_speeds_t& msg);
   void Process(const occ::wheel_speeds_t& msg);
-  void OnWheelState(const occ::wheel_state_t& msg);
-  void OnObstacle(const occ::obstacle_t& msg);
   void Announce(const occ::obstacle_t& msg);
   void Warn(Throttle& throttle, const std::string& text);
 
@@ -43,10 +41,7 @@ class FeedforwardNode {
   FeedforwardController controller_;
   std::string output_channel_;
   HealthCounters counters_;
-  TickBuffer<occ::wheel_state_t> states_;     // by tick seq
-  TickBuffer<occ::obstacle_t> obstacles_{8};  // by tick utime of the announcement
-  int64_t newest_state_seq_ = -1;
-  std::optional<occ::wheel_speeds_t> pending_plan_;  // waits for its tick's wheel state
+  TickJoin<occ::wheel_speeds_t> join_;  // plans are the ticks
   std::optional<WheelState> state_;
   int64_t state_utime_ = -1;
   int64_t last_plan_utime_ = -1;

@@ -1,7 +1,7 @@
 // Planar control: operator command (v, omega) -> four wheel rim speeds of the
 // skid-steered robot (thesis §4.2.3, "planar control" block).
 //
-// Pure logic, no clock and no LCM (STYLE.md 2): the node calls SetCommand() when a
+// Pure logic, no clock and no LCM (docs/STYLE.md 2): the node calls SetCommand() when a
 // teleop message arrives and Step() on every wheel-state tick with dt from the
 // tick timestamps. All times are tick-clock microseconds.
 #pragma once
@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/robot_config.h"
+#include "common/tick_clock.h"
 
 namespace occ::planar {
 
@@ -37,10 +38,10 @@ struct PlanarConfig {
   // Upper bound on the dt of one step, so a gap in the ticks cannot jump the speeds.
   double max_step_s = 0.05;
   // Lockstep with a tick-clock teleop (planar_node.h): how long (wall clock) a tick may
-  // wait for the teleop's command stamped with it; 0 = never wait.
+  // wait for the teleop's command that answers it; 0 = never wait.
   double teleop_sync_wait_s = 0.05;
-  // Wait for the tick-stamped command from the very first tick, not only once the teleop
-  // has been seen stamping ticks: the start of a lockstep run (and of its replay) is then
+  // Wait for the tick's command from the very first tick, not only once the teleop has
+  // been seen answering ticks: the start of a lockstep run (and of its replay) is then
   // deterministic too. For graphs whose teleop is a tick-clock mission.
   bool teleop_sync_from_start = false;
 };
@@ -114,6 +115,9 @@ class PlanarController {
   // command arrived for it) always tracks, so if the ramp needs more than the whole
   // timeout it starts at the first tick with age > 0 and ends after the timeout.
   PlanarOutput Step(int64_t tick_utime, double dt_s);
+  // The same with dt from the previous tick's utime (common/tick_clock.h): what the node
+  // and the in-process composition call.
+  PlanarOutput Step(int64_t tick_utime) { return Step(tick_utime, clock_.Advance(tick_utime)); }
 
   const PlanarConfig& config() const { return config_; }
 
@@ -121,6 +125,7 @@ class PlanarController {
   CommandState Classify(int64_t tick_utime) const;
 
   PlanarConfig config_;
+  TickClock clock_{config_.max_step_s};
   TeleopCommand command_;
   bool has_command_ = false;
   int64_t arrival_utime_ = -1;

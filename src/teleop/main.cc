@@ -41,7 +41,7 @@ int RunMission(lcm::LCM& lcm, const occ::teleop::TeleopConfig& config, const Fla
     options.period_us = 100000;  // nothing periodic but health
   } else {
     options.period_us = PeriodUs(config);
-    options.on_timer = [&node](int64_t) { node.OnClock(occ::WallUs()); };
+    options.on_timer = [&node](int64_t) { node.OnClock(occ::WallUs(), -1); };
   }
   return occ::teleop::RunLoop(lcm, node.counters(), options);
 }

@@ -7,6 +7,7 @@ occ::teleop_t MakeTeleop(int64_t utime, int64_t seq, const std::string& source,
   occ::teleop_t m{};
   m.utime = utime;
   m.seq = seq;
+  m.tick_seq = -1;
   m.source = source;
   m.linear_speed_m_s = linear_speed_m_s;
   m.angular_speed_rad_s = angular_speed_rad_s;
@@ -18,6 +19,7 @@ occ::obstacle_t ToLcm(const ObstacleAnnouncement& o, int64_t utime, int64_t seq)
   occ::obstacle_t m{};
   m.utime = utime;
   m.seq = seq;
+  m.tick_seq = -1;
   m.source = o.source;
   m.kind = o.kind;
   m.gamma_deg = o.gamma_deg;

@@ -19,22 +19,24 @@ MissionNode::MissionNode(lcm::LCM& lcm, const Mission& mission)
 
 void MissionNode::SubscribeTicks() {
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
-                                [this](const occ::wheel_state_t& m) { OnClock(m.utime); });
+                                [this](const occ::wheel_state_t& m) { OnClock(m.utime, m.seq); });
 }
 
-void MissionNode::OnClock(int64_t clock_utime) {
+void MissionNode::OnClock(int64_t clock_utime, int64_t tick_seq) {
   ++counters_.received;
   if (done_) return;
   const MissionStep step = runner_.Advance(clock_utime);
   for (const ObstacleAnnouncement& o : step.obstacles) {
-    const occ::obstacle_t msg = ToLcm(o, clock_utime, obstacle_seq_++);
+    occ::obstacle_t msg = ToLcm(o, clock_utime, obstacle_seq_++);
+    msg.tick_seq = tick_seq;
     lcm_.publish(channel::kObstacle, &msg);
     spdlog::info("teleop: t={:.3f} s: announced {} edge (gamma {} deg) in {} m", step.t_s, o.kind,
                  o.gamma_deg, o.distance_m);
   }
   const MissionSample& s = step.sample;
-  const occ::teleop_t msg = MakeTeleop(clock_utime, seq_++, source_, s.linear_speed_m_s,
-                                       s.angular_speed_rad_s, s.deadman && !s.finished);
+  occ::teleop_t msg = MakeTeleop(clock_utime, seq_++, source_, s.linear_speed_m_s,
+                                 s.angular_speed_rad_s, s.deadman && !s.finished);
+  msg.tick_seq = tick_seq;
   lcm_.publish(channel::kTeleop, &msg);
   if (s.segment != last_segment_) {
     if (s.finished) {

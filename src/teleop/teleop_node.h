@@ -1,6 +1,7 @@
 // Teleop sources wired to LCM. Each publishes teleop_t on OCC_TELEOP; missions also
 // publish obstacle_t on OCC_OBSTACLE at their announced times.
 //   mission, clock ticks: one command per OCC_WHEEL_STATE tick, utime = the tick's utime,
+//                         tick_seq = the tick's seq,
 //                         mission time = tick utime - first tick utime (lockstep-safe)
 //   mission, clock wall:  one command per timer period, utime = wall clock
 //   gamepad / keyboard:   one command per timer period, utime = wall clock
@@ -28,8 +29,9 @@ class MissionNode {
 
   // Follow the tick clock: subscribes OCC_WHEEL_STATE.
   void SubscribeTicks();
-  // One step of mission time at `clock_utime` (also the messages' utime).
-  void OnClock(int64_t clock_utime);
+  // One step of mission time at `clock_utime` (also the messages' utime); `tick_seq`: the
+  // wheel-state tick it answers, -1 on the wall clock.
+  void OnClock(int64_t clock_utime, int64_t tick_seq);
   bool done() const { return done_; }
   const HealthCounters& counters() const { return counters_; }
 

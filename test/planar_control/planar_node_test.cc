@@ -1,6 +1,7 @@
 // Planar control wiring on memq://: a plan per wheel-state tick with the tick's seq/utime,
 // the latest teleop command, staleness measured in tick time, rejected commands counted,
-// tick-locked commands used on their own tick whichever of the two arrives first.
+// commands that answer a tick (teleop_t.tick_seq) used on that tick whichever of the two
+// arrives first, commands tied to no tick taken on arrival.
 #include "planar_control/planar_node.h"
 
 #include <gtest/gtest.h>
@@ -35,9 +36,11 @@ class PlanarNodeTest : public ::testing::Test {
     lcm_.publish(channel::kWheelState, &w);
     Pump();
   }
-  void Teleop(double v, double omega, bool deadman, int64_t utime) {
+  // `tick_seq`: the tick the command answers (-1: none, a wall-clock source).
+  void Teleop(double v, double omega, bool deadman, int64_t utime, int64_t tick_seq = -1) {
     teleop_t t{};
     t.utime = utime;
+    t.tick_seq = tick_seq;
     t.source = "test";
     t.linear_speed_m_s = v;
     t.angular_speed_rad_s = omega;
@@ -97,18 +100,29 @@ TEST_F(PlanarNodeTest, NonFiniteTeleopIsRejectedAndCounted) {
 
 TEST_F(PlanarNodeTest, OutOfOrderTickIsRejectedWithoutAPlan) {
   Tick(1, 4000);
-  Tick(2, 2000);
+  Tick(2, 2000);  // a newer seq from an older time
   EXPECT_EQ(plans_.size(), 1u);
   EXPECT_EQ(node_.counters().rejected, 1);
 }
 
+TEST_F(PlanarNodeTest, RestartedTickSourceIsPlannedFromItsFirstTick) {
+  Teleop(0.02, 0.0, true, 0);
+  for (int64_t s = 1; s <= 5; ++s) Tick(s, 1000000 + s * 2000);
+  // The simulator restarts: seq and utime count from the start again.
+  for (int64_t s = 0; s <= 3; ++s) Tick(s, s * 2000);
+  ASSERT_EQ(plans_.size(), 9u);
+  EXPECT_EQ(plans_.back().seq, 3);
+  EXPECT_EQ(plans_.back().utime, 6000);
+  EXPECT_EQ(node_.counters().rejected, 0);
+}
+
 TEST_F(PlanarNodeTest, TickLockedTeleopIsWaitedForAndItsCommandUsedOnItsOwnTick) {
   Tick(1, 2000);
-  Teleop(0.02, 0.0, true, 2000);  // stamped with the tick: a tick-clock mission
+  Teleop(0.02, 0.0, true, 2000, 1);  // answers tick 1: a tick-clock mission
   Tick(2, 4000);
   EXPECT_TRUE(node_.waiting());
   EXPECT_EQ(plans_.size(), 1u);  // tick 2 waits for its command
-  Teleop(-0.02, 0.0, true, 4000);
+  Teleop(-0.02, 0.0, true, 4000, 2);
   EXPECT_FALSE(node_.waiting());
   ASSERT_EQ(plans_.size(), 2u);
   EXPECT_EQ(plans_[1].seq, 2);
@@ -117,20 +131,24 @@ TEST_F(PlanarNodeTest, TickLockedTeleopIsWaitedForAndItsCommandUsedOnItsOwnTick)
   EXPECT_DOUBLE_EQ(plans_[1].speed_m_s[kFrontLeft], -0.02);
 }
 
-TEST_F(PlanarNodeTest, TeleopOneTickBehindLocksAndIsWaitedFor) {
+TEST_F(PlanarNodeTest, TeleopIsWaitedForOnceItHasCaughtUpWithTheTicks) {
   Tick(1, 2000);
   Tick(2, 4000);
-  Teleop(0.02, 0.0, true, 2000);  // answers tick 1 after tick 2 was planned
+  Teleop(0.02, 0.0, true, 2000, 1);  // answers tick 1 after tick 2 was planned: behind
   Tick(3, 6000);
-  EXPECT_TRUE(node_.waiting());
-  Teleop(0.02, 0.0, true, 6000);
   EXPECT_FALSE(node_.waiting());
   EXPECT_EQ(plans_.size(), 3u);
+  Teleop(0.02, 0.0, true, 6000, 3);  // answers the newest tick: caught up
+  Tick(4, 8000);
+  EXPECT_TRUE(node_.waiting());
+  Teleop(0.02, 0.0, true, 8000, 4);
+  EXPECT_FALSE(node_.waiting());
+  EXPECT_EQ(plans_.size(), 4u);
 }
 
 TEST_F(PlanarNodeTest, ExpiredWaitPlansWithNewestCommandAndStopsWaiting) {
   Tick(1, 2000);
-  Teleop(0.02, 0.0, true, 2000);
+  Teleop(0.02, 0.0, true, 2000, 1);
   Tick(2, 4000);
   ASSERT_TRUE(node_.waiting());
   node_.OnWall(node_.deadline_us() - 1);
@@ -184,6 +202,7 @@ struct LockstepRig {
   void Command(int64_t seq) {
     teleop_t t{};
     t.utime = Utime(seq);
+    t.tick_seq = seq;
     t.source = "mission";
     t.linear_speed_m_s = 0.1;
     t.angular_speed_rad_s = seq >= 50 ? 0.2 : 0.0;
@@ -223,18 +242,19 @@ TEST(LockstepPlanarNode, CommandsBeforeTheirTicksGiveThePlansOfCommandsAfterThem
   EXPECT_FALSE(before.node.waiting());
 }
 
-TEST(LockstepPlanarNode, CommandFarAheadOfTheTicksIsFromAnotherClockAndTakenOnArrival) {
+TEST(LockstepPlanarNode, CommandTiedToNoTickIsTakenOnArrivalAndNeverWaitedFor) {
   LockstepRig rig;
   rig.Tick(0);
   rig.Command(0);
   teleop_t t{};
   t.utime = 1765500000000000;  // a gamepad's wall clock
+  t.tick_seq = -1;
   t.source = "gamepad";
   t.linear_speed_m_s = -0.02;
   t.deadman = true;
   rig.lcm.publish(channel::kTeleop, &t);
   rig.Pump();
-  rig.Tick(1);  // no longer tick-locked: planned at once, with the gamepad's command
+  rig.Tick(1);  // no longer waited for: planned at once, with the gamepad's command
   EXPECT_FALSE(rig.node.waiting());
   ASSERT_EQ(rig.plans.size(), 2u);
   EXPECT_LT(rig.plans[1].speed_m_s[kFrontLeft], 0.0);
