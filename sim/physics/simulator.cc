@@ -8,7 +8,6 @@
 namespace occ::sim {
 namespace {
 
-constexpr double kGravity_m_s2 = 9.81;
 constexpr double kPi = 3.14159265358979323846;
 
 // Flat state vector (integrated as one by the Runge-Kutta step).

@@ -13,6 +13,10 @@ constexpr int kNumWheels = 4;
 inline bool IsFront(int wheel) { return wheel == kFrontLeft || wheel == kFrontRight; }
 inline bool IsLeft(int wheel) { return wheel == kFrontLeft || wheel == kRearLeft; }
 
+// Gravity at the hull, standard gravity to three digits; the simulator and the calibration's
+// models share this one value.
+inline constexpr double kGravity_m_s2 = 9.81;
+
 struct Geometry {
   double wheel_radius_m = 0.030;    // r, thesis Table 2.1
   double wheel_distance_m = 0.050;  // a, front-to-rear wheel-centre distance
