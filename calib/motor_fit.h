@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "calib/run_data.h"
+#include "calib/solver_util.h"
 #include "common/robot_config.h"
 
 namespace occ::calib {
@@ -89,14 +90,33 @@ double WindupBeyondBodyMotion(const RobotConfig& robot,
 MotorFitResult FitMotors(const std::vector<RunData>& runs, const RobotConfig& nominal,
                          const MotorFitOptions& options);
 
+// The constants the motor fit solves for, indices into kFittedParams.
+enum FittedParam : int { kResistance, kBackEmf, kViscous, kCoulomb, kInertia, kNumFittedParams };
+
+// One row per solved constant: where its estimate lives and its ParamSpec (key, solver
+// unit, bounds). The bounds keep each within two decades of the robot file's value (the
+// friction may vanish, so its lower bound is zero).
+struct FittedParamSpec {
+  Estimate MotorFit::*estimate;
+  ParamSpec param;
+};
+inline constexpr FittedParamSpec kFittedParams[kNumFittedParams] = {
+    {&MotorFit::resistance, {"resistance_ohm", 1.0, 0.01, 100.0, true}},          // ohm
+    {&MotorFit::back_emf, {"back_emf_v_s_rad", 1e-3, 0.01, 100.0, true}},         // mV s/rad
+    {&MotorFit::viscous, {"viscous_friction_nm_s_rad", 1e-6, 0.0, 100.0, true}},  // uN m s/rad
+    {&MotorFit::coulomb, {"coulomb_friction_nm", 1e-3, 0.0, 100.0, true}},        // mN m
+    {&MotorFit::inertia, {"inertia_kg_m2", 1e-7, 0.01, 100.0, true}},             // 1e-7 kg m^2
+};
+// The solver unit of parameter p in SI units.
+constexpr double SiPerUnit(FittedParam p) { return kFittedParams[p].param.si_per_unit; }
+
 // The residual functors, exposed for the Jacobian checks in the tests. Parameters are in
-// scaled units so that every one is of order 1: R [ohm], k_e [mV s/rad], b [uN m s/rad],
-// tau_c [mN m], J [1e-7 kg m^2].
+// kFittedParams' solver units.
 struct ElectricalResidual {
   double voltage_v, current_a, speed_rad_s, inv_sigma_a;
   template <class T>
   bool operator()(const T* r_ohm, const T* ke_mv, T* residual) const {
-    const T ke = ke_mv[0] * 1e-3;
+    const T ke = ke_mv[0] * SiPerUnit(kBackEmf);
     residual[0] = (T(current_a) - (T(voltage_v) - ke * T(speed_rad_s)) / r_ohm[0]) * inv_sigma_a;
     return true;
   }
@@ -110,9 +130,11 @@ struct MechanicalResidual {
   double inv_sigma_a;
   template <class T>
   bool operator()(const T* kt_mv, const T* b_u, const T* tc_m, const T* j_7, T* residual) const {
-    const T torque = j_7[0] * 1e-7 * T(accel_rad_s2) + b_u[0] * 1e-6 * T(mean_speed_rad_s) +
-                     tc_m[0] * 1e-3 * T(mean_coulomb_shape) + T(fight_nm) + T(smoothing_nm);
-    residual[0] = (T(mean_current_a) - torque / (kt_mv[0] * 1e-3)) * inv_sigma_a;
+    const T torque = j_7[0] * SiPerUnit(kInertia) * T(accel_rad_s2) +
+                     b_u[0] * SiPerUnit(kViscous) * T(mean_speed_rad_s) +
+                     tc_m[0] * SiPerUnit(kCoulomb) * T(mean_coulomb_shape) + T(fight_nm) +
+                     T(smoothing_nm);
+    residual[0] = (T(mean_current_a) - torque / (kt_mv[0] * SiPerUnit(kBackEmf))) * inv_sigma_a;
     return true;
   }
 };

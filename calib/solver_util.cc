@@ -6,6 +6,12 @@
 
 namespace occ::calib {
 
+void SetBounds(ceres::Problem* problem, double* p, const ParamSpec& spec, double nominal_si) {
+  if (!problem->HasParameterBlock(p)) return;
+  problem->SetParameterLowerBound(p, 0, spec.SolverBound(spec.lower, nominal_si));
+  problem->SetParameterUpperBound(p, 0, spec.SolverBound(spec.upper, nominal_si));
+}
+
 double Rms(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x * x;

@@ -1,12 +1,37 @@
-// Pieces both fits share: residual statistics and the solver's progress line.
+// Pieces both fits share: the fitted parameters' table rows, residual statistics and the
+// solver's progress line.
 #pragma once
 
 #include <ceres/iteration_callback.h>
+#include <ceres/problem.h>
 
 #include <string>
 #include <vector>
 
 namespace occ::calib {
+
+// One fitted constant: its key in the calibration file, the unit the solver works in and
+// its bounds. The solver works in units that make every parameter of order 1; everything
+// that scales, bounds or names a fitted constant reads its row (motor_fit.h's
+// kFittedParams, feedback_fit.h's kStiffnessParam).
+struct ParamSpec {
+  const char* key;
+  double si_per_unit;   // SI value = solver value * si_per_unit (a power of ten)
+  double lower, upper;  // bounds: multiples of the nominal value if `relative`, else SI
+  bool relative;
+  // Solver units per SI unit: 1 / si_per_unit, which rounds to the power of ten exactly.
+  constexpr double unit_per_si() const { return 1.0 / si_per_unit; }
+  constexpr double ToSolver(double si) const { return si * unit_per_si(); }
+  constexpr double ToSi(double solver) const { return solver * si_per_unit; }
+  // A bound in solver units: the bound's factor is converted first, so that the factor
+  // is an exact power of ten times the row's.
+  constexpr double SolverBound(double bound, double nominal_si) const {
+    return (relative ? nominal_si : 1.0) * (bound * unit_per_si());
+  }
+};
+
+// Sets the row's bounds on parameter block `p` (one value) if the problem has it.
+void SetBounds(ceres::Problem* problem, double* p, const ParamSpec& spec, double nominal_si);
 
 double Rms(const std::vector<double>& v);
 
