@@ -19,6 +19,7 @@
 
 #include "calib/motor_fit.h"
 #include "calib/run_data.h"
+#include "calib/solver_util.h"
 #include "common/robot_config.h"
 
 namespace occ::calib {
@@ -78,13 +79,18 @@ struct FeedbackFit {
 FeedbackFit FitFeedback(const std::vector<RunData>& runs, const RobotConfig& robot,
                         const FeedbackFitOptions& options);
 
+// The fight stiffness G's row: solved in kN m per m, bounded to 1 .. 1e6 N m per m (SI
+// values, not multiples of the robot file's k/r).
+inline constexpr ParamSpec kStiffnessParam = {"fight_stiffness_nm_per_m", 1e3, 1.0, 1e6, false};
+
 // The residual functor, exposed for the Jacobian check. G in kN m per m (order 1).
 struct FightResidual {
   double travel_m, torque_nm, inv_sigma_nm;
   template <class T>
   bool operator()(const T* g_knm_per_m, const T* offset_nm, T* residual) const {
     residual[0] =
-        (T(torque_nm) - g_knm_per_m[0] * 1e3 * T(travel_m) - offset_nm[0]) * T(inv_sigma_nm);
+        (T(torque_nm) - g_knm_per_m[0] * kStiffnessParam.si_per_unit * T(travel_m) - offset_nm[0]) *
+        T(inv_sigma_nm);
     return true;
   }
 };
