@@ -35,6 +35,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # JSON files: run.json, measures, bench.json
 find_package(Threads REQUIRED)
 
 include(cmake/occ.cmake)

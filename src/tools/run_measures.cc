@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -189,36 +190,45 @@ RunReport MeasureRun(const std::string& log, const std::string& track_file,
   return report;
 }
 
+namespace {
+
+// One edge's object: kind, gamma, window and, if measured, its measures.
+nlohmann::ordered_json EdgeJson(const EdgeReport& e) {
+  nlohmann::ordered_json j = {{"kind", e.kind},
+                              {"gamma_deg", e.gamma_deg},
+                              {"begin_s_m", e.begin_s_m},
+                              {"end_s_m", e.end_s_m},
+                              {"measured", e.measured}};
+  if (!e.measured) return j;
+  j["window_begin_time_s"] = e.torque.window_begin_time_s;
+  j["window_end_time_s"] = e.torque.window_end_time_s;
+  j["peak_torque_nm"] = e.torque.edge_peak_nm;
+  j["abs_peak_torque_nm"] = e.torque.peak_abs_nm;
+  j["peak_motor"] = e.torque.peak_motor;
+  j["fight_torque_nm"] = e.torque.fight_nm;
+  j["fight_abs_torque_nm"] = e.torque.fight_abs_nm;
+  j["common_torque_nm"] = e.torque.common_nm;
+  j["spring_peak_torque_nm"] = e.spring_peak_nm;
+  j["spring_abs_peak_torque_nm"] = e.spring_abs_peak_nm;
+  j["speed_error_front_percent"] = 100.0 * e.speed_error_front;
+  j["speed_error_rear_percent"] = 100.0 * e.speed_error_rear;
+  return j;
+}
+
+}  // namespace
+
+// nlohmann::json escapes the paths and writes a NaN or infinite measure as null (JSON has
+// no NaN); numbers keep their full precision.
 std::string ToJson(const RunReport& r) {
-  std::ostringstream o;
-  o.precision(10);
-  o << "{\n  \"log\": \"" << r.log_file << "\",\n  \"track\": \"" << r.track_file << "\",\n"
-    << "  \"ticks\": " << r.ticks << ",\n  \"sim_time_s\": " << r.sim_time_s
-    << ",\n  \"distance_m\": " << r.distance_m << ",\n  \"slip_percent\": " << 100.0 * r.slip
-    << ",\n  \"edges\": [";
-  for (size_t i = 0; i < r.edges.size(); ++i) {
-    const EdgeReport& e = r.edges[i];
-    o << (i ? "," : "") << "\n    {\"kind\": \"" << e.kind << "\", \"gamma_deg\": " << e.gamma_deg
-      << ", \"begin_s_m\": " << e.begin_s_m << ", \"end_s_m\": " << e.end_s_m
-      << ", \"measured\": " << (e.measured ? "true" : "false");
-    if (e.measured) {
-      o << ", \"window_begin_time_s\": " << e.torque.window_begin_time_s
-        << ", \"window_end_time_s\": " << e.torque.window_end_time_s
-        << ", \"peak_torque_nm\": " << e.torque.edge_peak_nm
-        << ", \"abs_peak_torque_nm\": " << e.torque.peak_abs_nm
-        << ", \"peak_motor\": " << e.torque.peak_motor
-        << ", \"fight_torque_nm\": " << e.torque.fight_nm
-        << ", \"fight_abs_torque_nm\": " << e.torque.fight_abs_nm
-        << ", \"common_torque_nm\": " << e.torque.common_nm
-        << ", \"spring_peak_torque_nm\": " << e.spring_peak_nm
-        << ", \"spring_abs_peak_torque_nm\": " << e.spring_abs_peak_nm
-        << ", \"speed_error_front_percent\": " << 100.0 * e.speed_error_front
-        << ", \"speed_error_rear_percent\": " << 100.0 * e.speed_error_rear;
-    }
-    o << "}";
-  }
-  o << "\n  ]\n}\n";
-  return o.str();
+  nlohmann::ordered_json j = {{"log", r.log_file},
+                              {"track", r.track_file},
+                              {"ticks", r.ticks},
+                              {"sim_time_s", r.sim_time_s},
+                              {"distance_m", r.distance_m},
+                              {"slip_percent", 100.0 * r.slip},
+                              {"edges", nlohmann::ordered_json::array()}};
+  for (const EdgeReport& e : r.edges) j["edges"].push_back(EdgeJson(e));
+  return j.dump(2) + "\n";
 }
 
 std::string SeriesCsv(const RunReport& r) {

@@ -1,3 +1,7 @@
+# occ_measure's summary JSON: escaped paths, NaN as null.
+occ_test(tools_run_json_test SOURCES run_json_test.cc
+         DEPS occ_run_measures nlohmann_json::nlohmann_json)
+
 # ./occ replay (tools/replay.py): the inputs of a recorded run of the simulator graph,
 # played with the real lcm-logplayer into fresh control nodes, give every recorded output
 # tick by tick. Exits 77 (skipped) when the machine is too busy to record every input of
