@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/node.h"
@@ -115,29 +116,20 @@ void Supervisor::Event(const std::string& line) {
   std::fflush(options_.out);
 }
 
-static std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-// run.json: what ran, so that reports and replays can find the track, configs and modes.
+// run.json: what ran, so that reports and replays can find the track, configs and modes
+// (graph, graph_file, lcm_url, and nodes: each node's name to its expanded argv, in the
+// graph's order). nlohmann::json escapes every string.
 void Supervisor::WriteRunInfo() const {
-  std::ofstream out(options_.run_dir + "/run.json");
-  out << "{\n  \"graph\": " << JsonString(graph_.name)
-      << ",\n  \"graph_file\": " << JsonString(graph_.file)
-      << ",\n  \"lcm_url\": " << JsonString(options_.lcm_url) << ",\n  \"nodes\": {";
-  for (size_t i = 0; i < nodes_.size(); ++i) {
-    std::vector<std::string> argv = Expand(nodes_[i].spec.command, options_.run_dir,
-                                           options_.repo_dir, options_.bin_dir + "/..");
-    out << (i ? "," : "") << "\n    " << JsonString(nodes_[i].spec.name) << ": [";
-    for (size_t j = 0; j < argv.size(); ++j) out << (j ? ", " : "") << JsonString(argv[j]);
-    out << "]";
+  nlohmann::ordered_json info;
+  info["graph"] = graph_.name;
+  info["graph_file"] = graph_.file;
+  info["lcm_url"] = options_.lcm_url;
+  nlohmann::ordered_json& nodes = info["nodes"] = nlohmann::ordered_json::object();
+  for (const NodeRuntime& node : nodes_) {
+    nodes[node.spec.name] =
+        Expand(node.spec.command, options_.run_dir, options_.repo_dir, options_.bin_dir + "/..");
   }
-  out << "\n  }\n}\n";
+  std::ofstream(options_.run_dir + "/run.json") << info.dump(2) << "\n";
 }
 
 namespace {
