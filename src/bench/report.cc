@@ -6,83 +6,30 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace occ::bench {
 
 namespace {
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+// bench.json is written with nlohmann::json, which escapes every string and writes a NaN
+// or infinite figure as null (JSON has no NaN); keys keep the order written here.
+using Json = nlohmann::ordered_json;
+
+Json SummaryJson(const Summary& s, const std::string& unit) {
+  return {{"count", s.count},
+          {"p50_" + unit, s.p50},
+          {"p90_" + unit, s.p90},
+          {"p99_" + unit, s.p99},
+          {"max_" + unit, s.max}};
 }
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
-
-// key: value pairs of one JSON object, in order.
-class Object {
- public:
-  Object& Add(const std::string& key, const std::string& raw) {
-    items_.push_back(Quote(key) + ": " + raw);
-    return *this;
-  }
-  Object& Str(const std::string& key, const std::string& v) { return Add(key, Quote(v)); }
-  Object& Number(const std::string& key, double v) { return Add(key, Num(v)); }
-  Object& Bool(const std::string& key, bool v) { return Add(key, v ? "true" : "false"); }
-  std::string Render(int indent) const {
-    const std::string pad(indent + 2, ' ');
-    std::string out = "{";
-    for (size_t i = 0; i < items_.size(); ++i) {
-      out += (i ? ",\n" : "\n") + pad + items_[i];
-    }
-    return out + "\n" + std::string(indent, ' ') + "}";
-  }
-
- private:
-  std::vector<std::string> items_;
-};
-
-std::string Array(const std::vector<std::string>& items, int indent) {
-  const std::string pad(indent + 2, ' ');
-  std::string out = "[";
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? ",\n" : "\n") + pad + items[i];
-  return out + "\n" + std::string(indent, ' ') + "]";
-}
-
-std::string SummaryJson(const Summary& s, const std::string& unit, int indent) {
-  return Object()
-      .Number("count", static_cast<double>(s.count))
-      .Number("p50_" + unit, s.p50)
-      .Number("p90_" + unit, s.p90)
-      .Number("p99_" + unit, s.p99)
-      .Number("max_" + unit, s.max)
-      .Render(indent);
-}
-
-std::string ChainJson(const ChainResult& c, int indent) {
-  return Object()
-      .Add("latency", SummaryJson(c.latency_us, "us", indent + 2))
-      .Number("measured_ticks", static_cast<double>(c.measured))
-      .Number("lost_ticks", static_cast<double>(c.lost))
-      .Number("hold_commands", static_cast<double>(c.holds))
-      .Render(indent);
+Json ChainJson(const ChainResult& c) {
+  return {{"latency", SummaryJson(c.latency_us, "us")},
+          {"measured_ticks", c.measured},
+          {"lost_ticks", c.lost},
+          {"hold_commands", c.holds}};
 }
 
 std::string FirstLine(const std::string& file, const std::string& key) {
@@ -130,88 +77,84 @@ std::vector<Target> Targets(const Figures& f) {
   return t;
 }
 
-std::string ToJson(const Figures& f) {
-  Object root;
-  root.Add("machine", Object()
-                          .Number("nproc", f.machine.nproc)
-                          .Str("cpu_model", f.machine.cpu_model)
-                          .Str("kernel", f.machine.kernel)
-                          .Str("host", f.machine.host)
-                          .Render(2));
-  root.Str("utc", f.utc);
-  std::vector<std::string> rates, usage;
+namespace {
+
+// "pipeline": per rate, both chains' latencies and the ratio; "usage": per process.
+void AddPipeline(const Figures& f, Json* root) {
+  Json rates = Json::array(), usage = Json::array();
   for (const RateResult& r : f.pipeline) {
-    rates.push_back(Object()
-                        .Number("rate_hz", r.rate_hz)
-                        .Number("ticks", f.ticks)
-                        .Number("block_ticks", f.block_ticks)
-                        .Add("pipeline", ChainJson(r.pipeline, 6))
-                        .Add("relay", ChainJson(r.relay, 6))
-                        .Number("p50_ratio", r.p50_ratio)
-                        .Number("target_p50_ratio_max", 1.5)
-                        .Number("ff_crossing_fraction", r.ff_crossing_fraction)
-                        .Number("announcements", static_cast<double>(r.announcements))
-                        .Render(4));
+    rates.push_back({{"rate_hz", r.rate_hz},
+                     {"ticks", f.ticks},
+                     {"block_ticks", f.block_ticks},
+                     {"pipeline", ChainJson(r.pipeline)},
+                     {"relay", ChainJson(r.relay)},
+                     {"p50_ratio", r.p50_ratio},
+                     {"target_p50_ratio_max", 1.5},
+                     {"ff_crossing_fraction", r.ff_crossing_fraction},
+                     {"announcements", r.announcements}});
     for (const ProcessUsage& u : r.usage) {
-      usage.push_back(Object()
-                          .Number("rate_hz", r.rate_hz)
-                          .Str("chain", u.chain)
-                          .Str("process", u.name)
-                          .Number("cpu_percent", u.cpu_percent)
-                          .Number("rss_kb", static_cast<double>(u.rss_kb))
-                          .Number("peak_rss_kb", static_cast<double>(u.hwm_kb))
-                          .Render(4));
+      usage.push_back({{"rate_hz", r.rate_hz},
+                       {"chain", u.chain},
+                       {"process", u.name},
+                       {"cpu_percent", u.cpu_percent},
+                       {"rss_kb", u.rss_kb},
+                       {"peak_rss_kb", u.hwm_kb}});
     }
   }
-  root.Add("pipeline", Array(rates, 2));
-  root.Add("usage", Array(usage, 2));
+  (*root)["pipeline"] = rates;
+  (*root)["usage"] = usage;
+}
+
+// "composition" and "simulator": the in-process timings.
+void AddInProcess(const Figures& f, Json* root) {
   const CompositionResult& c = f.composition;
-  root.Add("composition", Object()
-                              .Number("ticks", static_cast<double>(c.ticks))
-                              .Add("stages", SummaryJson(c.stage_us, "us", 4))
-                              .Add("stages_on_profile", SummaryJson(c.stage_crossing_us, "us", 4))
-                              .Add("empty_timing", SummaryJson(c.empty_us, "us", 4))
-                              .Number("target_p50_us_max", 10.0)
-                              .Render(2));
-  root.Add("simulator", Object()
-                            .Number("rate_hz", f.simulator.rate_hz)
-                            .Number("sim_s", f.simulator.sim_s)
-                            .Number("multiple_cpu", f.simulator.multiple_cpu)
-                            .Number("multiple_wall", f.simulator.multiple_wall)
-                            .Number("target_multiple_min", 1000.0)
-                            .Render(2));
-  std::vector<std::string> lockstep;
+  (*root)["composition"] = {{"ticks", c.ticks},
+                            {"stages", SummaryJson(c.stage_us, "us")},
+                            {"stages_on_profile", SummaryJson(c.stage_crossing_us, "us")},
+                            {"empty_timing", SummaryJson(c.empty_us, "us")},
+                            {"target_p50_us_max", 10.0}};
+  (*root)["simulator"] = {{"rate_hz", f.simulator.rate_hz},
+                          {"sim_s", f.simulator.sim_s},
+                          {"multiple_cpu", f.simulator.multiple_cpu},
+                          {"multiple_wall", f.simulator.multiple_wall},
+                          {"target_multiple_min", 1000.0}};
+}
+
+}  // namespace
+
+std::string ToJson(const Figures& f) {
+  Json root;
+  root["machine"] = {{"nproc", f.machine.nproc},
+                     {"cpu_model", f.machine.cpu_model},
+                     {"kernel", f.machine.kernel},
+                     {"host", f.machine.host}};
+  root["utc"] = f.utc;
+  AddPipeline(f, &root);
+  AddInProcess(f, &root);
+  Json& lockstep = root["lockstep"] = Json::array();
   for (const LockstepResult& l : f.lockstep) {
-    lockstep.push_back(Object()
-                           .Str("graph", l.graph)
-                           .Bool("ok", l.ok)
-                           .Str("error", l.error)
-                           .Number("sim_s", l.sim_s)
-                           .Number("wall_s", l.wall_s)
-                           .Number("multiple", l.multiple)
-                           .Number("target_multiple_min", 3.0)
-                           .Str("run_dir", l.run_dir)
-                           .Render(4));
+    lockstep.push_back({{"graph", l.graph},
+                        {"ok", l.ok},
+                        {"error", l.error},
+                        {"sim_s", l.sim_s},
+                        {"wall_s", l.wall_s},
+                        {"multiple", l.multiple},
+                        {"target_multiple_min", 3.0},
+                        {"run_dir", l.run_dir}});
   }
-  root.Add("lockstep", Array(lockstep, 2));
-  root.Add("kinematics", Object()
-                             .Number("step_mm", f.kinematics.step_mm)
-                             .Number("rows", static_cast<double>(f.kinematics.rows))
-                             .Add("build", SummaryJson(f.kinematics.build_ms, "ms", 4))
-                             .Number("target_p50_ms_max", 5.0)
-                             .Render(2));
-  std::vector<std::string> targets;
+  root["kinematics"] = {{"step_mm", f.kinematics.step_mm},
+                        {"rows", f.kinematics.rows},
+                        {"build", SummaryJson(f.kinematics.build_ms, "ms")},
+                        {"target_p50_ms_max", 5.0}};
+  Json& targets = root["targets"] = Json::array();
   for (const Target& t : Targets(f)) {
-    targets.push_back(Object()
-                          .Str("figure", t.figure)
-                          .Number("value", t.value)
-                          .Str("op", t.op)
-                          .Number("limit", t.limit)
-                          .Bool("met", t.met())
-                          .Render(4));
+    targets.push_back({{"figure", t.figure},
+                       {"value", t.value},
+                       {"op", t.op},
+                       {"limit", t.limit},
+                       {"met", t.met()}});
   }
-  root.Add("targets", Array(targets, 2));
-  return root.Render(0) + "\n";
+  return root.dump(2) + "\n";
 }
 
 std::string ToTable(const Figures& f) {
