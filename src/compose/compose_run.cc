@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "compose/composition.h"
@@ -29,17 +30,14 @@ const std::map<std::string, occ::compose::Stages>& Modes() {
   return modes;
 }
 
-void PrintEdge(const std::optional<occ::sim::EdgeMeasures>& m, bool first) {
-  std::printf("%s\n    ", first ? "" : ",");
-  if (!m) {
-    std::printf("null");
-    return;
-  }
-  std::printf(
-      "{\"edge_peak_nm\": %.4f, \"abs_peak_nm\": %.4f, \"peak_motor\": %d, \"fight_nm\": %.4f, "
-      "\"fight_abs_nm\": %.4f, \"common_nm\": %.4f, \"common_abs_nm\": %.4f}",
-      m->edge_peak_nm, m->peak_abs_nm, m->peak_motor, m->fight_nm, m->fight_abs_nm, m->common_nm,
-      m->common_abs_nm);
+// One edge's measures (null where the run does not cover the edge). nlohmann::json
+// writes a NaN measure as null (JSON has no NaN).
+nlohmann::ordered_json EdgeJson(const std::optional<occ::sim::EdgeMeasures>& m) {
+  if (!m) return nullptr;
+  return {{"edge_peak_nm", m->edge_peak_nm},  {"abs_peak_nm", m->peak_abs_nm},
+          {"peak_motor", m->peak_motor},      {"fight_nm", m->fight_nm},
+          {"fight_abs_nm", m->fight_abs_nm},  {"common_nm", m->common_nm},
+          {"common_abs_nm", m->common_abs_nm}};
 }
 
 void WriteCsv(const std::string& file, const occ::compose::RunResult& r) {
@@ -128,13 +126,16 @@ int main(int argc, char** argv) {
       finished = r.finished;
       stalled = r.stalled;
     }
-    std::printf(
-        "{\"mode\": \"%s\", \"track\": \"%s\", \"speed_m_s\": %.4f, \"slip_percent\": %.4f, "
-        "\"finished\": %s, \"stalled\": %s, \"edges\": [",
-        mode.c_str(), track_file.c_str(), config.speed_m_s, 100.0 * slip,
-        finished ? "true" : "false", stalled ? "true" : "false");
-    for (size_t i = 0; i < edges.size(); ++i) PrintEdge(edges[i], i == 0);
-    std::printf("\n  ]}\n");
+    // The track's path escaped by nlohmann::json.
+    nlohmann::ordered_json out = {{"mode", mode},
+                                  {"track", track_file},
+                                  {"speed_m_s", config.speed_m_s},
+                                  {"slip_percent", 100.0 * slip},
+                                  {"finished", finished},
+                                  {"stalled", stalled},
+                                  {"edges", nlohmann::ordered_json::array()}};
+    for (const auto& e : edges) out["edges"].push_back(EdgeJson(e));
+    std::printf("%s\n", out.dump(2).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "occ_compose_run: %s\n", e.what());
     return 1;
