@@ -115,11 +115,11 @@ void SideSamples(const occ::wheel_state_t& w, double dt,
   const double rating = robot.wheel_torque_rating_nm;
   for (int side = 0; side < 2; ++side) {
     const int f = kSideFront[side], b = kSideRear[side];
-    ff::WheelState state;
+    WheelState state;
     state.angle_rad = {w.angle_rad[f], w.angle_rad[f], w.angle_rad[b], w.angle_rad[b]};
     state.speed_m_s = {w.speed_m_s[f], w.speed_m_s[f], w.speed_m_s[b], w.speed_m_s[b]};
     state.valid = {true, true, true, true};
-    ff::WheelSpeeds plan;
+    WheelSetpoints plan;
     plan.enable = true;
     const std::array<double, kNumWheels>& cmd = st->wheel_cmd;
     plan.speed_m_s = {cmd[f] * r, cmd[f] * r, cmd[b] * r, cmd[b] * r};

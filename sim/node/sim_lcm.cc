@@ -47,12 +47,4 @@ occ::sim_truth_t ToLcm(const Truth& t, const EnergyBalance& e, int64_t utime_us,
   return m;
 }
 
-MotorCommand FromLcm(const occ::motor_cmd_t& m) {
-  MotorCommand c;
-  c.seq = m.seq;
-  for (int i = 0; i < kNumWheels; ++i) c.velocity_rad_s[i] = m.velocity_rad_s[i];
-  c.enable = m.enable;
-  return c;
-}
-
 }  // namespace occ::sim

@@ -58,7 +58,6 @@ struct Composition::Impl {
   feedback::FeedbackController feedback;
   sim::ObstacleAnnouncer announcer;
   int64_t rejected_announcements = 0;
-  int64_t last_plan_utime = -1;  // feedforward node: dt from plan utimes
   TickRecord record;
 };
 
@@ -81,7 +80,7 @@ const TickRecord& Composition::Impl::Answer() {
 
   // drivetrain node: OCC_MOTOR_STATE -> OCC_WHEEL_STATE (and a hold command if stale)
   const drivetrain::TickResult tick = drivetrain.OnMotorState(drivetrain::FromLcm(r.motor_state));
-  r.wheel_state = drivetrain::ToLcm(tick.wheel);
+  r.wheel_state = occ::ToLcm(tick.wheel);
 
   // teleop (mission on the tick clock) and planar control: a command stamped with this tick
   occ::teleop_t teleop{};
@@ -95,31 +94,28 @@ const TickRecord& Composition::Impl::Answer() {
 
   occ::wheel_speeds_t setpoint = r.plan;
   if (config.stages.feedforward) {
-    const double dt_s =
-        last_plan_utime < 0 || utime <= last_plan_utime ? 0.0 : 1e-6 * (utime - last_plan_utime);
-    last_plan_utime = utime;
-    const ff::WheelState state = ff::FromLcm(r.wheel_state);
-    const ff::Output out = feedforward.Step(ff::FromLcm(r.plan), &state, dt_s);
-    r.ff = ff::ToLcm(out.speeds, seq, utime);
+    feedforward.OnWheelState(occ::FromLcm(r.wheel_state));
+    const ff::Output out = feedforward.Step(occ::FromLcm(r.plan));
+    r.ff = occ::ToLcm(out.speeds, "feedforward");
     r.ff_status = ff::ToLcm(out.status, seq, utime);
     setpoint = r.ff;
   }
   if (config.stages.feedback) {
-    feedback.OnWheelState(feedback::FromLcm(r.wheel_state));
+    feedback.OnWheelState(occ::FromLcm(r.wheel_state));
     feedback::Status status;
-    const feedback::Speeds in = feedback::FromLcm(setpoint);
-    r.fb = feedback::ToLcm(feedback.Step(in, &status));
+    const WheelSetpoints in = occ::FromLcm(setpoint);
+    r.fb = occ::ToLcm(feedback.Step(in, &status), "feedback");
     r.fb_status = feedback::ToLcm(status, in, config.feedback.mode);
     setpoint = r.fb;
   }
 
   // drivetrain node: set-point -> OCC_MOTOR_CMD. In lockstep the simulator steps on the
   // first command that answers the tick: a hold command, if the manager issued one.
-  const drivetrain::SetpointResult cmd = drivetrain.OnSetpoint(drivetrain::FromLcm(setpoint));
+  const drivetrain::SetpointResult cmd = drivetrain.OnSetpoint(occ::FromLcm(setpoint));
   if (tick.hold_command) {
-    r.motor_cmd = drivetrain::ToLcm(*tick.hold_command);
+    r.motor_cmd = occ::ToLcm(*tick.hold_command);
   } else if (cmd.command) {
-    r.motor_cmd = drivetrain::ToLcm(*cmd.command);
+    r.motor_cmd = occ::ToLcm(*cmd.command);
   }  // else: the simulator times out and keeps the previous command
   return r;
 }

@@ -25,7 +25,7 @@ DrivetrainConfig ReadConfig(const ConfigReader& c) {
   return d;
 }
 
-bool Finite(const WheelSetpoint& sp) {
+bool Finite(const WheelSetpoints& sp) {
   return std::all_of(sp.speed_m_s.begin(), sp.speed_m_s.end(),
                      [](double v) { return std::isfinite(v); });
 }
@@ -76,7 +76,7 @@ TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
   return r;
 }
 
-SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoint& sp) {
+SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoints& sp) {
   SetpointResult r;
   if (!Finite(sp) || (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_)) return r;
   if (last_tick_utime_ >= 0 && last_tick_utime_ - sp.utime > TimeoutUs()) {
@@ -84,10 +84,8 @@ SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoint& sp) {
     return r;
   }
   // The first set-point, and the first after a hold, start from rest: dt = 0.
-  const double dt_s = last_setpoint_utime_ < 0 || holding_
-                          ? 0.0
-                          : std::min(config_.max_step_s,
-                                     1e-6 * static_cast<double>(sp.utime - last_setpoint_utime_));
+  if (holding_) setpoint_clock_.Restart();
+  const double dt_s = setpoint_clock_.Advance(sp.utime);
   last_setpoint_utime_ = sp.utime;
   if (holding_) {
     r.event = HoldEvent::kLeft;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "common/tick_clock.h"
 #include "drivetrain/drivetrain_model.h"
 #include "drivetrain/setpoint_shaper.h"
 
@@ -30,20 +31,6 @@ struct DrivetrainConfig {
 // Throws ConfigError naming file, key and value.
 DrivetrainConfig LoadDrivetrainConfig(const std::string& path);
 DrivetrainConfig ParseDrivetrainConfig(const std::string& yaml, const std::string& origin);
-
-struct WheelSetpoint {
-  int64_t utime = 0;
-  int64_t seq = 0;
-  std::array<double, kNumWheels> speed_m_s{};  // rim speed, positive = forward
-  bool enable = false;
-};
-
-struct MotorCommand {
-  int64_t utime = 0;
-  int64_t seq = 0;
-  std::array<double, kNumWheels> velocity_rad_s{};  // motor side, motor sign convention
-  bool enable = false;
-};
 
 enum class HoldEvent { kNone, kEntered, kLeft };
 
@@ -71,7 +58,7 @@ class DrivetrainManager {
   TickResult OnMotorState(const MotorState& m);
   // A set-point; rejected if non-finite or not newer than the newest accepted one,
   // ignored (stale) if older than the timeout at the newest tick.
-  SetpointResult OnSetpoint(const WheelSetpoint& sp);
+  SetpointResult OnSetpoint(const WheelSetpoints& sp);
 
   bool holding() const { return holding_; }
   const DrivetrainModel& model() const { return model_; }
@@ -85,7 +72,8 @@ class DrivetrainManager {
   DrivetrainModel model_;
   std::array<SetpointShaper, kNumWheels> shapers_;
   bool holding_ = true;
-  int64_t last_setpoint_utime_ = -1;  // newest accepted set-point
+  int64_t last_setpoint_utime_ = -1;              // newest accepted set-point
+  TickClock setpoint_clock_{config_.max_step_s};  // dt of the set-points
   int64_t first_tick_utime_ = -1;
   int64_t last_tick_utime_ = -1;
 };

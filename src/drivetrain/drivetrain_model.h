@@ -15,6 +15,7 @@
 
 #include "common/motor_status.h"
 #include "common/robot_config.h"
+#include "common/stage_types.h"
 
 namespace occ::drivetrain {
 
@@ -51,15 +52,6 @@ struct MotorState {
   std::array<double, kNumWheels> velocity_rad_s{};
   std::array<double, kNumWheels> current_a{};
   std::array<int32_t, kNumWheels> status{};
-};
-
-struct WheelState {
-  int64_t utime = 0;
-  int64_t seq = 0;
-  std::array<double, kNumWheels> angle_rad{};
-  std::array<double, kNumWheels> speed_m_s{};
-  std::array<double, kNumWheels> torque_nm{};
-  std::array<bool, kNumWheels> valid{};
 };
 
 // Bits of motor_state_t.status (values of src/common/motor_status.h).

@@ -61,7 +61,7 @@ void FeedbackController::FilterTorques(const WheelState& state) {
   previous_state_utime_ = state.utime;
 }
 
-Speeds FeedbackController::Step(const Speeds& in, Status* status) {
+WheelSetpoints FeedbackController::Step(const WheelSetpoints& in, Status* status) {
   *status = Status{};
   const double dt_s = previous_step_utime_ < 0
                           ? 0.0
@@ -92,11 +92,11 @@ Speeds FeedbackController::Step(const Speeds& in, Status* status) {
   return config_.mode == Mode::kThesis ? StepThesis(in, status) : StepDefault(in, dt_s, status);
 }
 
-Speeds FeedbackController::StepThesis(const Speeds& in, Status* status) const {
+WheelSetpoints FeedbackController::StepThesis(const WheelSetpoints& in, Status* status) const {
   // App. C.2 with wheel-side torques (positive = forward): front sum minus rear sum.
   const auto& t = last_state_.torque_nm;
   const double dtorque = (t[0] + t[1]) - (t[2] + t[3]);
-  Speeds out = in;
+  WheelSetpoints out = in;
   status->torque_diff_nm = dtorque;
   status->leader = 0;
   if (std::abs(dtorque) > config_.thesis_margin_nm) {
@@ -131,8 +131,9 @@ double FeedbackController::CorrectSide(int side, double e_nm, double lead_m_s, d
   return correction_[side];
 }
 
-Speeds FeedbackController::StepDefault(const Speeds& in, double dt_s, Status* status) {
-  Speeds out = in;
+WheelSetpoints FeedbackController::StepDefault(const WheelSetpoints& in, double dt_s,
+                                               Status* status) {
+  WheelSetpoints out = in;
   double diff_sum = 0.0, correction_sum = 0.0;
   int rear_leads = 0;
   bool active = false;

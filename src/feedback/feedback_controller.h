@@ -30,6 +30,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/stage_types.h"
+
 namespace occ::feedback {
 
 enum class Mode { kThesis, kDefault };
@@ -52,21 +54,6 @@ struct Config {
   double stale_timeout_s = 0.020;  // wheel state older than this → pass through
 };
 
-struct WheelState {
-  int64_t utime = 0;
-  int64_t seq = -1;
-  std::array<double, 4> speed_m_s{};  // rim speed relative to the body, + = forward
-  std::array<double, 4> torque_nm{};  // wheel torque from current, + = forward
-  std::array<bool, 4> valid{true, true, true, true};
-};
-
-struct Speeds {
-  int64_t utime = 0;
-  int64_t seq = -1;
-  std::array<double, 4> speed_m_s{};
-  bool enable = true;
-};
-
 struct Status {
   bool active = false;
   int leader = 0;               // 0 = front pair leads, 1 = rear pair leads
@@ -83,14 +70,14 @@ class FeedbackController {
   // Latest wheel state (its own clock tick). Returns false if rejected (non-finite).
   bool OnWheelState(const WheelState& state);
   // Set-points in → set-points out, for the tick of `in`. dt from utimes.
-  Speeds Step(const Speeds& in, Status* status);
+  WheelSetpoints Step(const WheelSetpoints& in, Status* status);
 
   const Config& config() const { return config_; }
   void Reset();
 
  private:
-  Speeds StepThesis(const Speeds& in, Status* status) const;
-  Speeds StepDefault(const Speeds& in, double dt_s, Status* status);
+  WheelSetpoints StepThesis(const WheelSetpoints& in, Status* status) const;
+  WheelSetpoints StepDefault(const WheelSetpoints& in, double dt_s, Status* status);
   double CorrectSide(int side, double e_nm, double lead_m_s, double diff_m_s, double dt_s);
   void FilterTorques(const WheelState& state);
 

@@ -52,8 +52,8 @@ void FeedbackNode::Feed(const occ::wheel_state_t& m) {
 void FeedbackNode::Process(const occ::wheel_speeds_t& m) {
   const int64_t t0 = MonotonicUs();
   Status status;
-  const Speeds in = FromLcm(m);
-  const occ::wheel_speeds_t out = ToLcm(controller_.Step(in, &status));
+  const WheelSetpoints in = FromLcm(m);
+  const occ::wheel_speeds_t out = ToLcm(controller_.Step(in, &status), "feedback");
   lcm_.publish(output_channel_, &out);
   const occ::feedback_status_t st = ToLcm(status, in, mode_);
   lcm_.publish(channel::kFbStatus, &st);

@@ -43,12 +43,12 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     ff.Announce(o);
     announce_us.push_back(Us(Clock::now() - t0));
-    occ::ff::WheelSpeeds plan;
+    occ::WheelSetpoints plan;
     plan.speed_m_s = {0.01, 0.01, 0.01, 0.01};
     plan.enable = true;
     for (double s = -0.01; ff.active() || s < 0.0; s += 0.01 * 0.002) {
       const auto c = table.At(s);
-      occ::ff::WheelState st;
+      occ::WheelState st;
       st.angle_rad = {c.motor_front_rad, c.motor_front_rad, c.motor_rear_rad, c.motor_rear_rad};
       st.valid = {true, true, true, true};
       const auto t1 = Clock::now();

@@ -12,6 +12,8 @@ FeedforwardConfig Read(const ConfigReader& c, const RobotConfig& robot) {
       c.GetDouble("table_step_mm", cfg.table_step_m * 1e3, Range::Closed(0.001, 1.0)) * 1e-3;
   cfg.stale_timeout_s =
       c.GetDouble("stale_timeout_ms", cfg.stale_timeout_s * 1e3, Range::Positive()) * 1e-3;
+  cfg.max_step_s =
+      c.GetDouble("max_step_ms", cfg.max_step_s * 1e3, Range::Closed(0.1, 1000.0)) * 1e-3;
   if (c.HasChild("cam")) {
     const ConfigReader k = c.Child("cam");
     cfg.cam_gain_per_s = k.GetDouble("gain_per_s", cfg.cam_gain_per_s, Range::Closed(0.0, 200.0));

@@ -26,7 +26,7 @@ std::string Number(double v) {
   return buf;
 }
 
-bool Finite(const WheelSpeeds& s) {
+bool Finite(const WheelSetpoints& s) {
   return std::all_of(s.speed_m_s.begin(), s.speed_m_s.end(),
                      [](double v) { return std::isfinite(v); });
 }
@@ -204,7 +204,7 @@ std::array<double, 2> FeedforwardController::Blend(Crossing& x, std::array<doubl
   return cmd;
 }
 
-Output FeedforwardController::Exact(Crossing& x, const Track& tr, const WheelSpeeds& plan,
+Output FeedforwardController::Exact(Crossing& x, const Track& tr, const WheelSetpoints& plan,
                                     double dt_s) {
   const Pairs p = PairsFor(x.obstacle.direction);
   const double sigma = x.obstacle.direction, q = tr.c.q_motor;
@@ -232,7 +232,7 @@ Output FeedforwardController::Exact(Crossing& x, const Track& tr, const WheelSpe
   return out;
 }
 
-Output FeedforwardController::Thesis(Crossing& x, const Track& tr, const WheelSpeeds& plan,
+Output FeedforwardController::Thesis(Crossing& x, const Track& tr, const WheelSetpoints& plan,
                                      double dt_s) {
   const Pairs p = PairsFor(x.obstacle.direction);
   const double sigma = x.obstacle.direction, r = config_.wheel_radius_m;
@@ -295,7 +295,8 @@ void FeedforwardController::FillStatus(const Crossing& x, const Track& tr, Statu
   s->cam_error_m = tr.cam_error_m;
 }
 
-Output FeedforwardController::PassThrough(const WheelSpeeds& plan, const std::string& phase) const {
+Output FeedforwardController::PassThrough(const WheelSetpoints& plan,
+                                          const std::string& phase) const {
   Output out;
   out.speeds = plan;
   out.status.mode = ToString(config_.mode);
@@ -303,13 +304,31 @@ Output FeedforwardController::PassThrough(const WheelSpeeds& plan, const std::st
   return out;
 }
 
-Output FeedforwardController::Step(const WheelSpeeds& plan, const WheelState* state, double dt_s) {
+const WheelState* FeedforwardController::FreshState(int64_t plan_utime) const {
+  const double stale_us = 1e6 * config_.stale_timeout_s;
+  if (state_ && static_cast<double>(plan_utime - state_->utime) <= stale_us) return &*state_;
+  return nullptr;
+}
+
+Output FeedforwardController::Step(const WheelSetpoints& plan) {
+  const double dt_s = clock_.Advance(plan.utime);
+  const WheelState* state = FreshState(plan.utime);
+  const bool stale = state == nullptr && active();
+  Output out = Step(plan, state, dt_s);
+  out.state_stale = stale;
+  out.speeds.utime = plan.utime;
+  out.speeds.seq = plan.seq;
+  return out;
+}
+
+Output FeedforwardController::Step(const WheelSetpoints& plan, const WheelState* state,
+                                   double dt_s) {
   const bool plan_ok =
       Finite(plan) && std::all_of(plan.speed_m_s.begin(), plan.speed_m_s.end(), [&](double v) {
         return std::abs(v) <= config_.max_plan_speed_m_s;
       });
   if (!plan_ok) {
-    Output out = PassThrough(WheelSpeeds{}, crossing_ ? "crossing" : "idle");
+    Output out = PassThrough(WheelSetpoints{}, crossing_ ? "crossing" : "idle");
     out.status.active = crossing_.has_value();
     out.plan_rejected = true;
     return out;

@@ -10,13 +10,16 @@
 // Frames: everything inside is "kinematic": the kinematic front pair is the one ahead
 // in the direction of travel toward the obstacle (the physical rear pair when the
 // announcement says direction -1), speeds and angles positive toward the obstacle.
-// Pure: no clock, no LCM; Step() takes dt explicitly and never throws.
+// Pure: no clock, no LCM; dt comes from the plans' utimes, and the wheel state is used
+// only within stale_timeout_s of the plan. Never throws.
 #pragma once
 
 #include <array>
 #include <optional>
 #include <string>
 
+#include "common/stage_types.h"
+#include "common/tick_clock.h"
 #include "kinematics/closed_forms.h"
 #include "kinematics/configuration.h"
 
@@ -38,19 +41,8 @@ struct FeedforwardConfig {
   double max_distance_m = 2.0;      // announcements farther ahead are rejected
   double abort_backoff_m = 0.2;     // cancel if the robot backs off this far from the start
   double thesis_max_ratio = 3.0;    // thesis modes: follower <= this * leader (eq. 3.2 -> inf)
-  double stale_timeout_s = 0.020;   // node: wheel state older than the plan by more -> unusable
-};
-
-// Rim speeds relative to the body, positive = forward, order FL, FR, RR, RL.
-struct WheelSpeeds {
-  std::array<double, 4> speed_m_s{};
-  bool enable = false;
-};
-
-struct WheelState {
-  std::array<double, 4> angle_rad{};  // wheel angle relative to the body (= encoder / gear)
-  std::array<double, 4> speed_m_s{};
-  std::array<bool, 4> valid{};
+  double stale_timeout_s = 0.020;   // wheel state older than the plan by more -> unusable
+  double max_step_s = 0.05;         // upper bound on one plan's dt (a gap in the plans)
 };
 
 struct Obstacle {
@@ -76,10 +68,11 @@ struct Status {
 };
 
 struct Output {
-  WheelSpeeds speeds;
+  WheelSetpoints speeds;
   Status status;
   bool plan_rejected = false;   // non-finite or beyond max_plan_speed: zero, disabled
   bool state_unusable = false;  // missing or invalid wheel state: plan passed through
+  bool state_stale = false;     // crossing, and no wheel state within stale_timeout_s
 };
 
 class FeedforwardController {
@@ -90,8 +83,15 @@ class FeedforwardController {
   // reason (unknown kind, angle out of range, non-finite numbers, a profile that cannot
   // be crossed, one already active, a kind the thesis modes do not cover).
   std::string Announce(const Obstacle& obstacle);
-  // One tick: `state` is null when no usable wheel state is available.
-  Output Step(const WheelSpeeds& plan, const WheelState* state, double dt_s);
+  // The wheel state of a tick; the next Step() uses the newest one given.
+  void OnWheelState(const WheelState& state) { state_ = state; }
+  // One plan: dt from the previous plan's utime (common/tick_clock.h), the newest wheel
+  // state if it is within stale_timeout_s of the plan. The output carries the plan's seq
+  // and utime.
+  Output Step(const WheelSetpoints& plan);
+  // One tick with the state and dt given: `state` is null when no usable wheel state is
+  // available.
+  Output Step(const WheelSetpoints& plan, const WheelState* state, double dt_s);
 
   bool active() const { return crossing_.has_value(); }
   const FeedforwardConfig& config() const { return config_; }
@@ -130,17 +130,20 @@ class FeedforwardController {
   };
 
   std::string Validate(const Obstacle& o) const;
+  const WheelState* FreshState(int64_t plan_utime) const;
   Track Locate(Crossing& x, const WheelState& state) const;
   double Invert(const kin::ConfigurationTable& t, bool front_column, double psi,
                 double s_guess) const;
   std::array<double, 2> Blend(Crossing& x, std::array<double, 2> norm, double dt_s) const;
-  Output Exact(Crossing& x, const Track& tr, const WheelSpeeds& plan, double dt_s);
-  Output Thesis(Crossing& x, const Track& tr, const WheelSpeeds& plan, double dt_s);
-  Output PassThrough(const WheelSpeeds& plan, const std::string& phase) const;
+  Output Exact(Crossing& x, const Track& tr, const WheelSetpoints& plan, double dt_s);
+  Output Thesis(Crossing& x, const Track& tr, const WheelSetpoints& plan, double dt_s);
+  Output PassThrough(const WheelSetpoints& plan, const std::string& phase) const;
   void FillStatus(const Crossing& x, const Track& tr, Status* s) const;
 
   FeedforwardConfig config_;
   std::optional<Crossing> crossing_;
+  std::optional<WheelState> state_;  // newest wheel state given
+  TickClock clock_{config_.max_step_s};
 };
 
 }  // namespace occ::ff

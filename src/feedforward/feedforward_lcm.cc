@@ -2,23 +2,6 @@
 
 namespace occ::ff {
 
-WheelSpeeds FromLcm(const occ::wheel_speeds_t& msg) {
-  WheelSpeeds s;
-  for (int i = 0; i < 4; ++i) s.speed_m_s[i] = msg.speed_m_s[i];
-  s.enable = msg.enable;
-  return s;
-}
-
-WheelState FromLcm(const occ::wheel_state_t& msg) {
-  WheelState s;
-  for (int i = 0; i < 4; ++i) {
-    s.angle_rad[i] = msg.angle_rad[i];
-    s.speed_m_s[i] = msg.speed_m_s[i];
-    s.valid[i] = msg.valid[i];
-  }
-  return s;
-}
-
 Obstacle FromLcm(const occ::obstacle_t& msg) {
   Obstacle o;
   o.source = msg.source;
@@ -29,16 +12,6 @@ Obstacle FromLcm(const occ::obstacle_t& msg) {
   o.distance_m = msg.distance_m;
   o.direction = msg.direction;
   return o;
-}
-
-occ::wheel_speeds_t ToLcm(const WheelSpeeds& s, int64_t seq, int64_t utime) {
-  occ::wheel_speeds_t m{};
-  m.utime = utime;
-  m.seq = seq;
-  m.stage = "feedforward";
-  for (int i = 0; i < 4; ++i) m.speed_m_s[i] = s.speed_m_s[i];
-  m.enable = s.enable;
-  return m;
 }
 
 occ::feedforward_status_t ToLcm(const Status& s, int64_t seq, int64_t utime) {

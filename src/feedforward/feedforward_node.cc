@@ -31,17 +31,12 @@ FeedforwardNode::FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config,
                                    ++counters_.received;
                                    join_.AddTick(m, m.seq, MonotonicUs());
                                  });
-  Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, queue_capacity,
-                                [this](const occ::wheel_state_t& m) {
-                                  ++counters_.received;
-                                  join_.AddInput(
-                                      m.seq, true,
-                                      [this, m] {
-                                        state_ = FromLcm(m);
-                                        state_utime_ = m.utime;
-                                      },
-                                      MonotonicUs());
-                                });
+  Subscribe<occ::wheel_state_t>(
+      lcm_, channel::kWheelState, queue_capacity, [this](const occ::wheel_state_t& m) {
+        ++counters_.received;
+        join_.AddInput(
+            m.seq, true, [this, m] { controller_.OnWheelState(FromLcm(m)); }, MonotonicUs());
+      });
   // Announcements are rare and must not be lost behind one another: a longer queue.
   Subscribe<occ::obstacle_t>(lcm_, channel::kObstacle, std::max(8, queue_capacity),
                              [this](const occ::obstacle_t& m) {
@@ -75,30 +70,23 @@ void FeedforwardNode::Announce(const occ::obstacle_t& msg) {
 
 void FeedforwardNode::Process(const occ::wheel_speeds_t& msg) {
   const int64_t t0 = MonotonicUs();
-  const double dt_s = last_plan_utime_ < 0 || msg.utime <= last_plan_utime_
-                          ? 0.0
-                          : 1e-6 * (msg.utime - last_plan_utime_);
-  last_plan_utime_ = msg.utime;
-  const WheelState* state = nullptr;
-  const double stale_us = 1e6 * controller_.config().stale_timeout_s;
-  if (state_ && static_cast<double>(msg.utime - state_utime_) <= stale_us) {
-    state = &*state_;
-  } else if (controller_.active()) {
+  const Output out = controller_.Step(FromLcm(msg));
+  if (out.state_stale) {
     ++counters_.stale;
-    Warn(state_log_, "no wheel state within " + std::to_string(stale_us * 1e-3) +
+    Warn(state_log_, "no wheel state within " +
+                         std::to_string(1e3 * controller_.config().stale_timeout_s) +
                          " ms of the plan: plan passes through");
   }
-  const Output out = controller_.Step(FromLcm(msg), state, dt_s);
   if (out.plan_rejected) {
     ++counters_.rejected;
     Warn(plan_log_, "rejected plan #" + std::to_string(msg.seq) +
                         ": non-finite or beyond max_plan_speed_m_s: zero, disabled");
   }
-  if (out.state_unusable && state != nullptr) {
+  if (out.state_unusable && !out.state_stale) {
     ++counters_.rejected;
     Warn(state_log_, "wheel state invalid or non-finite: plan passes through");
   }
-  const occ::wheel_speeds_t cmd = ToLcm(out.speeds, msg.seq, msg.utime);
+  const occ::wheel_speeds_t cmd = ToLcm(out.speeds, "feedforward");
   lcm_.publish(output_channel_, &cmd);
   const occ::feedforward_status_t status = ToLcm(out.status, msg.seq, msg.utime);
   lcm_.publish(channel::kFfStatus, &status);

@@ -1,6 +1,7 @@
 // Wiring of feedforward to LCM: the plan (--input), OCC_WHEEL_STATE and OCC_OBSTACLE in;
 // set-points (--output) and OCC_FF_STATUS out, one each when a plan arrives, carrying
-// the plan's seq/utime. dt comes from plan utimes; handlers never throw (docs/STYLE.md 6).
+// the plan's seq/utime. dt and staleness are the library's; handlers never throw
+// (docs/STYLE.md 6).
 // Join (common/tick_join.h): a plan is combined with the wheel state of its own tick and
 // with the announcements made up to its tick (obstacle_t.tick_seq; one tied to no tick is
 // taken on arrival), never with whatever arrived last; a plan that overtakes its tick's
@@ -42,9 +43,6 @@ class FeedforwardNode {
   std::string output_channel_;
   HealthCounters counters_;
   TickJoin<occ::wheel_speeds_t> join_;  // plans are the ticks
-  std::optional<WheelState> state_;
-  int64_t state_utime_ = -1;
-  int64_t last_plan_utime_ = -1;
   std::string last_phase_ = "idle";
   Throttle obstacle_log_;
   Throttle plan_log_;

@@ -24,16 +24,10 @@
 #include "canopen/heartbeat.h"
 #include "canopen/sdo_client.h"
 #include "canopen/transport.h"
+#include "common/stage_types.h"
 #include "motor_bridge/motor_bridge_config.h"
 
 namespace occ::motor_bridge {
-
-// Motor side, motor sign convention, order FL, FR, RR, RL.
-struct MotorCommand {
-  int64_t seq = 0;
-  std::array<double, 4> velocity_rad_s{};
-  bool enable = false;
-};
 
 struct MotorState {
   int64_t utime = 0;

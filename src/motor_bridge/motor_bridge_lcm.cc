@@ -16,14 +16,6 @@ occ::motor_state_t ToLcm(const MotorState& s) {
   return m;
 }
 
-MotorCommand FromLcm(const occ::motor_cmd_t& m) {
-  MotorCommand c;
-  c.seq = m.seq;
-  for (int i = 0; i < 4; ++i) c.velocity_rad_s[i] = m.velocity_rad_s[i];
-  c.enable = m.enable;
-  return c;
-}
-
 occ::can_status_t ToLcm(const CanStatus& s, const std::string& interface, int64_t utime) {
   occ::can_status_t m;
   m.utime = utime;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "common/stage_lcm.h"
 #include "motor_bridge/motor_bridge.h"
 #include "occ/can_status_t.hpp"
 #include "occ/motor_cmd_t.hpp"
@@ -12,7 +13,6 @@
 namespace occ::motor_bridge {
 
 occ::motor_state_t ToLcm(const MotorState& s);
-MotorCommand FromLcm(const occ::motor_cmd_t& m);
 occ::can_status_t ToLcm(const CanStatus& s, const std::string& interface, int64_t utime);
 
 }  // namespace occ::motor_bridge

@@ -69,8 +69,8 @@ MotorState Tick(int64_t k) {
   return m;
 }
 
-WheelSetpoint Setpoint(int64_t k, double speed, bool enable = true) {
-  WheelSetpoint s;
+WheelSetpoints Setpoint(int64_t k, double speed, bool enable = true) {
+  WheelSetpoints s;
   s.seq = k;
   s.utime = 5000000 + k * kTickUs;
   s.speed_m_s.fill(speed);
@@ -142,7 +142,7 @@ TEST(DrivetrainManager, SetpointOlderThanTimeoutAtNewestTickIsIgnoredAsStale) {
 TEST(DrivetrainManager, NonFiniteOrRepeatedSetpointIsRejected) {
   DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
   dm.OnMotorState(Tick(0));
-  WheelSetpoint bad = Setpoint(0, 0.02);
+  WheelSetpoints bad = Setpoint(0, 0.02);
   bad.speed_m_s[2] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(dm.OnSetpoint(bad).command);
   EXPECT_TRUE(dm.OnSetpoint(Setpoint(1, 0.02)).command);

@@ -23,20 +23,23 @@ WheelState State(int64_t tick, std::array<double, 4> torque, double speed = 0.01
   s.seq = tick;
   s.torque_nm = torque;
   s.speed_m_s = {speed, speed, speed, speed};
+  s.valid = {true, true, true, true};
   return s;
 }
 
-Speeds Plan(int64_t tick, double v) {
-  Speeds p;
+WheelSetpoints Plan(int64_t tick, double v) {
+  WheelSetpoints p;
   p.utime = tick * kTickUs;
   p.seq = tick;
   p.speed_m_s = {v, v, v, v};
+  p.enable = true;
   return p;
 }
 
 // Runs `ticks` ticks with constant torques; returns the last output.
-Speeds Hold(FeedbackController* fb, std::array<double, 4> torque, double v, int ticks, Status* st) {
-  Speeds out;
+WheelSetpoints Hold(FeedbackController* fb, std::array<double, 4> torque, double v, int ticks,
+                    Status* st) {
+  WheelSetpoints out;
   for (int64_t k = 0; k < ticks; ++k) {
     fb->OnWheelState(State(k, torque, v));
     out = fb->Step(Plan(k, v), st);
@@ -47,7 +50,7 @@ Speeds Hold(FeedbackController* fb, std::array<double, 4> torque, double v, int 
 TEST(FeedbackDefault, EqualFrontAndRearTorquesLeaveThePlanUnchanged) {
   FeedbackController fb(TestConfig());
   Status st;
-  const Speeds out = Hold(&fb, {1.0, 1.0, 1.0, 1.0}, 0.01, 200, &st);
+  const WheelSetpoints out = Hold(&fb, {1.0, 1.0, 1.0, 1.0}, 0.01, 200, &st);
   for (double v : out.speed_m_s) EXPECT_DOUBLE_EQ(v, 0.01);
   EXPECT_FALSE(st.active);
 }
@@ -56,7 +59,7 @@ TEST(FeedbackDefault, FrontWorkingHarderSlowsTheFrontPair) {
   // Front torque above rear: the front is commanded too fast for the geometry.
   FeedbackController fb(TestConfig());
   Status st;
-  const Speeds out = Hold(&fb, {1.5, 1.5, 0.5, 0.5}, 0.01, 50, &st);
+  const WheelSetpoints out = Hold(&fb, {1.5, 1.5, 0.5, 0.5}, 0.01, 50, &st);
   EXPECT_LT(out.speed_m_s[0], 0.01);
   EXPECT_LT(out.speed_m_s[1], 0.01);
   EXPECT_DOUBLE_EQ(out.speed_m_s[2], 0.01);
@@ -68,7 +71,7 @@ TEST(FeedbackDefault, FrontWorkingHarderSlowsTheFrontPair) {
 TEST(FeedbackDefault, RearPushingSlowsTheRearPair) {
   FeedbackController fb(TestConfig());
   Status st;
-  const Speeds out = Hold(&fb, {0.2, 0.2, 1.8, 1.8}, 0.01, 50, &st);
+  const WheelSetpoints out = Hold(&fb, {0.2, 0.2, 1.8, 1.8}, 0.01, 50, &st);
   EXPECT_DOUBLE_EQ(out.speed_m_s[0], 0.01);
   EXPECT_LT(out.speed_m_s[2], 0.01);
   EXPECT_LT(out.speed_m_s[3], 0.01);
@@ -79,7 +82,7 @@ TEST(FeedbackDefault, DrivingBackwardsTheTorqueInTheDirectionOfTravelDecides) {
   // Backwards, the front pair doing more (negative) work is too fast: slow the front.
   FeedbackController fb(TestConfig());
   Status st;
-  const Speeds out = Hold(&fb, {-0.7, -0.7, -0.5, -0.5}, -0.01, 10, &st);
+  const WheelSetpoints out = Hold(&fb, {-0.7, -0.7, -0.5, -0.5}, -0.01, 10, &st);
   EXPECT_GT(out.speed_m_s[0], -0.01);  // smaller magnitude
   EXPECT_LT(out.speed_m_s[0], 0.0);    // same direction
   EXPECT_DOUBLE_EQ(out.speed_m_s[2], -0.01);
@@ -94,7 +97,7 @@ TEST(FeedbackDefault, NoSpeedExceedsThePlanAndTheFollowerBacksOffAtMostItsBound)
   for (int64_t k = 0; k < 5000; ++k) {
     const double v = (k / 1000) % 2 == 0 ? 0.02 : -0.02;
     fb.OnWheelState(State(k, {torque(rng), torque(rng), torque(rng), torque(rng)}, v));
-    const Speeds out = fb.Step(Plan(k, v), &st);
+    const WheelSetpoints out = fb.Step(Plan(k, v), &st);
     for (double s : out.speed_m_s) {
       ASSERT_LE(std::abs(s), std::abs(v) + 1e-15);
       // (1 − max_slowdown)·v: a follower may turn back at most 15 % of the lead speed.
@@ -109,8 +112,8 @@ TEST(FeedbackDefault, TheCorrectionIsASpeedDifferenceWhateverTheDriveSpeed) {
   // at 20 mm/s (a ratio law would ask for 4x more at 20 mm/s).
   Status slow_st, fast_st;
   FeedbackController slow(TestConfig()), fast(TestConfig());
-  const Speeds a = Hold(&slow, {0.6, 0.6, 0.4, 0.4}, 0.005, 3, &slow_st);
-  const Speeds b = Hold(&fast, {0.6, 0.6, 0.4, 0.4}, 0.020, 3, &fast_st);
+  const WheelSetpoints a = Hold(&slow, {0.6, 0.6, 0.4, 0.4}, 0.005, 3, &slow_st);
+  const WheelSetpoints b = Hold(&fast, {0.6, 0.6, 0.4, 0.4}, 0.020, 3, &fast_st);
   EXPECT_GT(0.005 - a.speed_m_s[0], 1e-5);
   EXPECT_NEAR(0.005 - a.speed_m_s[0], 0.020 - b.speed_m_s[0], 1e-12);
 }
@@ -120,10 +123,10 @@ TEST(FeedbackDefault, AFeedforwardRatioPassesUnchangedWhenThePairsDoNotFight) {
   // fight there is nothing to trim, and the feedforward's leader stays the leader.
   FeedbackController fb(TestConfig());
   Status st;
-  Speeds out;
+  WheelSetpoints out;
   for (int64_t k = 0; k < 100; ++k) {
     fb.OnWheelState(State(k, {0.5, 0.5, 0.5, 0.5}));
-    Speeds in = Plan(k, 0.01);
+    WheelSetpoints in = Plan(k, 0.01);
     in.speed_m_s[2] = in.speed_m_s[3] = 0.00375;
     out = fb.Step(in, &st);
   }
@@ -137,7 +140,7 @@ TEST(FeedbackDefault, StaleOrNonFiniteWheelStatePassesThePlanThrough) {
   Status st;
   fb.OnWheelState(State(0, {2.0, 2.0, 0.0, 0.0}));
   // 25 ms later, no new wheel state: older than the 20 ms timeout.
-  const Speeds late = fb.Step(Plan(13, 0.01), &st);
+  const WheelSetpoints late = fb.Step(Plan(13, 0.01), &st);
   EXPECT_EQ(st.reason, "stale");
   for (double v : late.speed_m_s) EXPECT_DOUBLE_EQ(v, 0.01);
   EXPECT_FALSE(fb.OnWheelState(State(14, {NAN, 0.0, 0.0, 0.0})));
@@ -170,14 +173,14 @@ TEST(FeedbackThesis, AppendixC2LawCorrectsTheRearPairProportionally) {
   FeedbackController fb(c);
   Status st;
   fb.OnWheelState(State(0, {1.0, 1.2, 0.4, 0.3}));
-  const Speeds out = fb.Step(Plan(0, 0.01), &st);
+  const WheelSetpoints out = fb.Step(Plan(0, 0.01), &st);
   const double dtorque = (1.0 + 1.2) - (0.4 + 0.3);  // front sum − rear sum
   EXPECT_DOUBLE_EQ(st.torque_diff_nm, dtorque);
   EXPECT_DOUBLE_EQ(out.speed_m_s[2], 0.01 + c.thesis_delta_vel_m_s_per_nm * dtorque);
   EXPECT_DOUBLE_EQ(out.speed_m_s[0], 0.01);
   // Inside the margin: no correction.
   fb.OnWheelState(State(1, {0.5, 0.5, 0.45, 0.45}));
-  const Speeds quiet = fb.Step(Plan(1, 0.01), &st);
+  const WheelSetpoints quiet = fb.Step(Plan(1, 0.01), &st);
   EXPECT_DOUBLE_EQ(quiet.speed_m_s[2], 0.01);
 }
 
@@ -193,7 +196,7 @@ double ResidualFight(double q) {
   double windup_m = 0.0;
   double fight = 0.0;
   Status st;
-  Speeds out = Plan(0, 0.01);
+  WheelSetpoints out = Plan(0, 0.01);
   for (int64_t k = 0; k < 2500; ++k) {  // 5 s
     // Rear pushes when it is commanded faster than the geometry lets it go.
     windup_m += (out.speed_m_s[3] - q * out.speed_m_s[0]) * kTickUs * 1e-6;

@@ -65,8 +65,8 @@ struct ScriptedRobot {
   }
 };
 
-WheelSpeeds Plan(double v) {
-  WheelSpeeds p;
+WheelSetpoints Plan(double v) {
+  WheelSetpoints p;
   p.speed_m_s = {v, v, v, v};
   p.enable = true;
   return p;
@@ -97,7 +97,7 @@ RunResult ScriptedRun(const std::string& kind, double gamma, double size, int di
     const double s = -0.02 + kV * kDt * k;
     if (s > s_end + 0.02) break;
     const WheelState state = robot.At(s);
-    const WheelSpeeds plan = Plan(direction * kV);
+    const WheelSetpoints plan = Plan(direction * kV);
     const Output out = ff.Step(plan, &state, kDt);
     ++res.ticks;
     for (int i = 0; i < 4; ++i) {
@@ -369,7 +369,7 @@ TEST(Feedforward, BadAnnouncementsAreRejectedAndThePlanPassesThrough) {
   EXPECT_FALSE(ff.active());
   ScriptedRobot robot("flat", 1);
   const WheelState st = robot.At(0);
-  const WheelSpeeds plan = Plan(0.007);
+  const WheelSetpoints plan = Plan(0.007);
   const Output out = ff.Step(plan, &st, kDt);
   EXPECT_EQ(out.speeds.speed_m_s, plan.speed_m_s);
   EXPECT_FALSE(out.status.active);
@@ -386,7 +386,7 @@ TEST(Feedforward, BadAnnouncementsAreRejectedAndThePlanPassesThrough) {
 TEST(Feedforward, NonFinitePlanIsReplacedByAStopAndInvalidStatePassesThePlan) {
   FeedforwardController ff(Config());
   ASSERT_EQ(ff.Announce(Announcement("concave", 90, 0, 0.05)), "");
-  WheelSpeeds bad = Plan(kV);
+  WheelSetpoints bad = Plan(kV);
   bad.speed_m_s[2] = std::nan("");
   ScriptedRobot robot("concave:90", 1);
   WheelState st = robot.At(-0.05);

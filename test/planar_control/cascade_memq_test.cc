@@ -46,9 +46,9 @@ RunResult RunMission(const std::string& mission_file, double duration_s) {
   planar::PlanarNode plan(lcm, planar::LoadPlanarConfig("config/planar_control.yaml", robot));
   teleop::MissionNode mission(lcm, teleop::LoadMission(mission_file));
   mission.SubscribeTicks();
-  sim::MotorCommand cmd;
+  MotorCommand cmd;
   Subscribe<motor_cmd_t>(lcm, channel::kMotorCmd, 100,
-                         [&](const motor_cmd_t& m) { cmd = sim::FromLcm(m); });
+                         [&](const motor_cmd_t& m) { cmd = FromLcm(m); });
 
   RunResult r;
   r.start = simulator.truth();
