@@ -1,33 +1,23 @@
 // occ_compose_run: one run of the in-process composition (composition.h) on a track,
 // with the §8 measures per edge.
-//   in:  --track FILE, --mode (the demo's mode names, or exact_ratio: the simulator alone
-//        following q_m from ground truth), config/*.yaml under --repo,
+//   in:  --track FILE, --mode (a name of compose/modes.h, or exact_ratio / exact_position:
+//        the simulator alone following q_m from ground truth in speed / in position, the
+//        latter the fight-free reference of compose/removable.h), config/*.yaml under --repo,
 //        --radius-scale / --angle-error-deg (the simulated robot and the announcements
 //        differ from the controllers' config)
 //   out: one JSON object on stdout: per edge edge peak, absolute peak, fight, common
-//        part; slip; finished/stalled
+//        part; slip; finished/stalled; the judging limits (margin, current limit);
+//        --list-modes: the mode table with config/graphs/sim.yaml's variables, one per line
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <map>
 #include <stdexcept>
 
 #include "compose/composition.h"
+#include "compose/modes.h"
+#include "compose/removable.h"
 #include "sim/physics/run.h"
 
 namespace {
-
-const std::map<std::string, occ::compose::Stages>& Modes() {
-  using occ::compose::Stages;
-  static const std::map<std::string, Stages> modes = {
-      {"uncontrolled", Stages{}},
-      {"ff_thesis", Stages{true, occ::ff::Mode::kThesisTime, false, occ::feedback::Mode::kDefault}},
-      {"ff_exact", Stages{true, occ::ff::Mode::kExact, false, occ::feedback::Mode::kDefault}},
-      {"fb_thesis", Stages{false, occ::ff::Mode::kExact, true, occ::feedback::Mode::kThesis}},
-      {"fb", Stages{false, occ::ff::Mode::kExact, true, occ::feedback::Mode::kDefault}},
-      {"ff_fb", Stages{true, occ::ff::Mode::kExact, true, occ::feedback::Mode::kDefault}},
-  };
-  return modes;
-}
 
 void PrintEdge(const std::optional<occ::sim::EdgeMeasures>& m, bool first) {
   std::printf("%s\n    ", first ? "" : ",");
@@ -63,78 +53,103 @@ void WriteCsv(const std::string& file, const occ::compose::RunResult& r) {
   std::fclose(f);
 }
 
+// The simulator alone from ground truth, or the composition, as one run's measures.
+occ::compose::ReferenceRun RunOnce(const occ::compose::ComposeConfig& config,
+                                   const std::string& mode, double max_time_s,
+                                   const std::string& csv) {
+  if (mode == "exact_ratio" || mode == "exact_position") {
+    const auto drive =
+        mode == "exact_ratio" ? occ::sim::Drive::kExactRatio : occ::sim::Drive::kExactPosition;
+    return occ::compose::RunReference(config, drive, max_time_s);
+  }
+  const occ::compose::RunResult r = occ::compose::Run(config, max_time_s, !csv.empty());
+  if (!csv.empty()) WriteCsv(csv, r);
+  occ::compose::ReferenceRun out;
+  for (const auto& e : r.edges) out.edges.push_back(e.measures);
+  out.slip = r.slip;
+  out.finished = r.finished;
+  out.stalled = r.stalled;
+  return out;
+}
+
+void PrintRun(const std::string& mode, const std::string& track_file,
+              const occ::compose::ComposeConfig& config, const occ::compose::ReferenceRun& r) {
+  const occ::compose::JudgeLimits limits = occ::compose::LimitsOf(config);
+  std::printf(
+      "{\"mode\": \"%s\", \"track\": \"%s\", \"speed_m_s\": %.4f, \"slip_percent\": %.4f, "
+      "\"finished\": %s, \"stalled\": %s, \"margin_nm\": %.4f, \"noise_nm\": %.4f, "
+      "\"current_limit_nm\": %.4f, \"edges\": [",
+      mode.c_str(), track_file.c_str(), config.speed_m_s, 100.0 * r.slip,
+      r.finished ? "true" : "false", r.stalled ? "true" : "false", limits.margin_nm,
+      limits.noise_nm, limits.current_limit_nm);
+  for (size_t i = 0; i < r.edges.size(); ++i) PrintEdge(r.edges[i], i == 0);
+  std::printf("\n  ]}\n");
+}
+
+struct Options {
+  std::string repo = ".", track_file = "sim/tracks/reference.yaml", mode = "fb", csv;
+  double radius_scale = 1.0, angle_error_deg = 0.0, speed = 0.0, max_time_s = 600.0;
+  uint64_t seed = 1;
+  double kp = -1.0, ki = -1.0, filter_hz = -1.0, slowdown = -1.0;
+  bool list_modes = false;
+};
+
+void AddOptions(CLI::App* app, Options* o) {
+  app->add_option("--repo", o->repo, "repository root (config/ is read from here)");
+  app->add_option("--track", o->track_file, "track file")->check(CLI::ExistingFile);
+  app->add_option("--mode", o->mode,
+                  "uncontrolled, ff_thesis, ff_exact, fb_thesis, fb, ff_fb (compose/modes.h), "
+                  "exact_ratio, exact_position");
+  app->add_flag("--list-modes", o->list_modes,
+                "print the mode table (name FF_ENABLED FF_MODE FB_ENABLED FB_MODE FB_INPUT "
+                "DT_INPUT) and exit");
+  app->add_option("--radius-scale", o->radius_scale, "simulated wheel radius / configured");
+  app->add_option("--angle-error-deg", o->angle_error_deg, "added to every announced angle");
+  app->add_option("--speed", o->speed, "mission speed [m/s] (default: the track's)");
+  app->add_option("--seed", o->seed, "simulator seed");
+  app->add_option("--max-time", o->max_time_s, "simulated seconds at most");
+  app->add_option("--fb-kp", o->kp, "override feedback kp_m_s_per_nm");
+  app->add_option("--fb-ki", o->ki, "override feedback ki_m_s_per_nm_s");
+  app->add_option("--fb-filter-hz", o->filter_hz, "override feedback filter_hz");
+  app->add_option("--fb-max-slowdown", o->slowdown, "override feedback max_slowdown");
+  app->add_option("--csv", o->csv, "write every tick (time, positions, torques, set-points) here");
+}
+
+occ::compose::ComposeConfig ConfigOf(const Options& o, const occ::compose::Stages& stages) {
+  occ::compose::ComposeConfig config =
+      occ::compose::LoadComposeConfig(o.repo, o.track_file, stages);
+  config.sim.seed = o.seed;
+  config.sim_robot.geometry.wheel_radius_m *= o.radius_scale;
+  config.announced_angle_error_deg = o.angle_error_deg;
+  if (o.speed > 0.0) config.speed_m_s = o.speed;
+  if (o.kp >= 0.0) config.feedback.kp_m_s_per_nm = o.kp;
+  if (o.ki >= 0.0) config.feedback.ki_m_s_per_nm_s = o.ki;
+  if (o.filter_hz > 0.0) config.feedback.filter_hz = o.filter_hz;
+  if (o.slowdown >= 0.0) config.feedback.max_slowdown = o.slowdown;
+  return config;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"in-process composition of the control stages with the simulator"};
-  std::string repo = ".", track_file = "sim/tracks/reference.yaml", mode = "fb";
-  double radius_scale = 1.0, angle_error_deg = 0.0, speed = 0.0, max_time_s = 600.0;
-  uint64_t seed = 1;
-  double kp = -1.0, ki = -1.0, filter_hz = -1.0, slowdown = -1.0;
-  std::string csv;
-  app.add_option("--repo", repo, "repository root (config/ is read from here)");
-  app.add_option("--track", track_file, "track file")->check(CLI::ExistingFile);
-  app.add_option("--mode", mode,
-                 "uncontrolled, ff_thesis, ff_exact, fb_thesis, fb, ff_fb, "
-                 "exact_ratio");
-  app.add_option("--radius-scale", radius_scale, "simulated wheel radius / configured");
-  app.add_option("--angle-error-deg", angle_error_deg, "added to every announced angle");
-  app.add_option("--speed", speed, "mission speed [m/s] (default: the track's)");
-  app.add_option("--seed", seed, "simulator seed");
-  app.add_option("--max-time", max_time_s, "simulated seconds at most");
-  app.add_option("--fb-kp", kp, "override feedback kp_m_s_per_nm");
-  app.add_option("--fb-ki", ki, "override feedback ki_m_s_per_nm_s");
-  app.add_option("--fb-filter-hz", filter_hz, "override feedback filter_hz");
-  app.add_option("--fb-max-slowdown", slowdown, "override feedback max_slowdown");
-  app.add_option("--csv", csv, "write every tick (time, positions, torques, set-points) here");
+  Options o;
+  AddOptions(&app, &o);
   CLI11_PARSE(app, argc, argv);
-
-  const bool exact_ratio = mode == "exact_ratio";
-  if (!exact_ratio && Modes().count(mode) == 0) {
-    std::fprintf(stderr, "occ_compose_run: unknown --mode %s\n", mode.c_str());
+  if (o.list_modes) {
+    std::fputs(occ::compose::GraphVariablesTable().c_str(), stdout);
+    return 0;
+  }
+  const bool reference = o.mode == "exact_ratio" || o.mode == "exact_position";
+  const std::optional<occ::compose::Stages> stages =
+      reference ? occ::compose::Stages{} : occ::compose::FindMode(o.mode);
+  if (!stages) {
+    std::fprintf(stderr, "occ_compose_run: unknown --mode %s\n", o.mode.c_str());
     return 2;
   }
   try {
-    occ::compose::ComposeConfig config = occ::compose::LoadComposeConfig(
-        repo, track_file, exact_ratio ? occ::compose::Stages{} : Modes().at(mode));
-    config.sim.seed = seed;
-    config.sim_robot.geometry.wheel_radius_m *= radius_scale;
-    config.announced_angle_error_deg = angle_error_deg;
-    if (speed > 0.0) config.speed_m_s = speed;
-    if (kp >= 0.0) config.feedback.kp_m_s_per_nm = kp;
-    if (ki >= 0.0) config.feedback.ki_m_s_per_nm_s = ki;
-    if (filter_hz > 0.0) config.feedback.filter_hz = filter_hz;
-    if (slowdown >= 0.0) config.feedback.max_slowdown = slowdown;
-    std::vector<std::optional<occ::sim::EdgeMeasures>> edges;
-    double slip = 0.0;
-    bool finished = false, stalled = false;
-    if (exact_ratio) {
-      occ::sim::Simulator sim(config.sim_robot, config.track, config.sim);
-      const occ::sim::RunResult r =
-          occ::sim::RunTrack(&sim, occ::sim::Drive::kExactRatio, config.speed_m_s, max_time_s);
-      for (const auto& span :
-           occ::sim::CornerEdges(sim.path(), config.sim_robot.geometry.wheel_distance_m)) {
-        edges.push_back(occ::sim::MeasureEdge(r.samples, {span.begin_s_m, span.end_s_m}));
-      }
-      slip = occ::sim::Slip(r.motor_travel_rad, config.sim_robot.gear_ratio,
-                            config.sim_robot.geometry.wheel_radius_m, r.real_distance_m);
-      finished = r.finished;
-      stalled = r.stalled;
-    } else {
-      const occ::compose::RunResult r = occ::compose::Run(config, max_time_s, !csv.empty());
-      if (!csv.empty()) WriteCsv(csv, r);
-      for (const auto& e : r.edges) edges.push_back(e.measures);
-      slip = r.slip;
-      finished = r.finished;
-      stalled = r.stalled;
-    }
-    std::printf(
-        "{\"mode\": \"%s\", \"track\": \"%s\", \"speed_m_s\": %.4f, \"slip_percent\": %.4f, "
-        "\"finished\": %s, \"stalled\": %s, \"edges\": [",
-        mode.c_str(), track_file.c_str(), config.speed_m_s, 100.0 * slip,
-        finished ? "true" : "false", stalled ? "true" : "false");
-    for (size_t i = 0; i < edges.size(); ++i) PrintEdge(edges[i], i == 0);
-    std::printf("\n  ]}\n");
+    const occ::compose::ComposeConfig config = ConfigOf(o, *stages);
+    PrintRun(o.mode, o.track_file, config, RunOnce(config, o.mode, o.max_time_s, o.csv));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "occ_compose_run: %s\n", e.what());
     return 1;
