@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "compose/composition.h"
+#include "compose/modes.h"
+#include "compose/removable.h"
 #include "sim/physics/run.h"
 
 namespace occ::compose::targets {
@@ -22,12 +24,11 @@ inline const char* const kHorizontal = "sim/tracks/reference.yaml";
 inline const char* const kUp = "sim/tracks/reference_wall_up.yaml";
 inline const char* const kDown = "sim/tracks/reference_wall_down.yaml";
 
-inline Stages Uncontrolled() { return Stages{}; }
-inline Stages FbThesis() { return Stages{false, ff::Mode::kExact, true, feedback::Mode::kThesis}; }
-inline Stages FbDefault() {
-  return Stages{false, ff::Mode::kExact, true, feedback::Mode::kDefault};
-}
-inline Stages FfFb() { return Stages{true, ff::Mode::kExact, true, feedback::Mode::kDefault}; }
+// The modes of compose/modes.h the tests name.
+inline Stages Uncontrolled() { return ModeStages("uncontrolled"); }
+inline Stages FbThesis() { return ModeStages("fb_thesis"); }
+inline Stages FbDefault() { return ModeStages("fb"); }
+inline Stages FfFb() { return ModeStages("ff_fb"); }
 
 // Edits the composition's configuration before the run (perturbed robot, other gains).
 using Edit = std::function<void(ComposeConfig*)>;
@@ -151,53 +152,6 @@ inline std::vector<sim::EdgeMeasures> ExactRatio(const std::string& track) {
 // position from ground truth, whose pairs do not fight in the springs.
 inline Reference Floor(const std::string& track, const Edit& edit = {}) {
   return ReferenceDrive(track, sim::Drive::kExactPosition, edit);
-}
-
-// One motor's current noise as wheel torque, one sigma: 5 mA x k_t x N x eta = 0.0115 N m.
-inline double TorqueNoiseSigma(const RobotConfig& robot) {
-  return robot.current_noise_a * robot.motor.torque_constant_nm_a * robot.gear_ratio *
-         robot.gear_efficiency;
-}
-
-// How far above the common-mode floor a controlled edge peak may stay when only the common
-// mode is left. Per side and tick max(|front|, |rear|) = |c| + |f|, so a fight adds at most
-// itself: the default law leaves |front - rear| up to its deadband (margin_nm, 0.05 N m)
-// untouched, i.e. f <= 0.025 N m, and the deadband covers that plus the PI's lag. The floor
-// is the mean of four motors, the edge peak one motor's maximum: that motor's current noise
-// adds up to its extreme over the window's thousands of ticks, about 4 sigma (0.046 N m).
-// Together 0.096 N m.
-inline double CommonModeMargin(const ComposeConfig& c) {
-  return c.feedback.margin_nm + 4.0 * TorqueNoiseSigma(c.robot);
-}
-
-// The fight at an edge at the floor of its measure: no larger than what the fight-free
-// reference reports there (its current noise, rotor acceleration and the gear's
-// direction-dependent reading, whose spring fight stays under 0.15 N m: sim/README.md,
-// Validation 4) plus the default law's deadband.
-inline void ExpectFightAtItsFloor(const RunResult& run, const Reference& floor, int edge,
-                                  const ComposeConfig& c, const std::string& what) {
-  const sim::EdgeMeasures& m = Edge(run, edge);
-  std::printf("%s edge %d: fight %.3f N m, fight-free reference's fight %.3f (+ deadband %.3f)\n",
-              what.c_str(), edge, m.fight_nm, floor.edges.at(edge).fight_nm, c.feedback.margin_nm);
-  EXPECT_LE(m.fight_nm, floor.edges.at(edge).fight_nm + c.feedback.margin_nm)
-      << what << " edge " << edge;
-}
-
-// What is left at an edge where a reduction target is missed is the common mode: the
-// edge peak within CommonModeMargin of the floor, the run's own common-mode part equal to
-// the floor within the current noise's extreme (4 sigma), and the fight at its floor.
-inline void ExpectOnlyCommonModeLeft(const RunResult& run, const Reference& floor, int edge,
-                                     const ComposeConfig& c, const std::string& what) {
-  const sim::EdgeMeasures& m = Edge(run, edge);
-  const sim::EdgeMeasures& f = floor.edges.at(edge);
-  std::printf(
-      "%s edge %d: edge peak %.3f N m, common-mode floor %.3f (+ margin %.3f), own common-mode "
-      "part %.3f\n",
-      what.c_str(), edge, m.edge_peak_nm, f.common_nm, CommonModeMargin(c), m.common_nm);
-  EXPECT_LE(m.edge_peak_nm, f.common_nm + CommonModeMargin(c)) << what << " edge " << edge;
-  EXPECT_NEAR(m.common_nm, f.common_nm, 4.0 * TorqueNoiseSigma(c.robot))
-      << what << " edge " << edge;
-  ExpectFightAtItsFloor(run, floor, edge, c, what);
 }
 
 }  // namespace occ::compose::targets
