@@ -11,22 +11,17 @@ out=out/demo
 track=${OCC_DEMO_TRACK:-sim/tracks/reference.yaml}
 bin=$build/bin
 
-# name            FF_ENABLED FF_MODE      FB_ENABLED FB_MODE  FB_INPUT      DT_INPUT
-modes="
-uncontrolled      false      exact        false      default  OCC_WHEEL_PLAN OCC_WHEEL_PLAN
-ff_thesis         true       thesis-time  false      default  OCC_WHEEL_FF   OCC_WHEEL_FF
-ff_exact          true       exact        false      default  OCC_WHEEL_FF   OCC_WHEEL_FF
-fb_thesis         false      exact        true       thesis   OCC_WHEEL_PLAN OCC_WHEEL_FB
-fb                false      exact        true       default  OCC_WHEEL_PLAN OCC_WHEEL_FB
-ff_fb             true       exact        true       default  OCC_WHEEL_FF   OCC_WHEEL_FB
-"
-
-for needed in occ_launch occ_sim occ_drivetrain occ_planar_control occ_teleop occ_measure; do
+for needed in occ_launch occ_sim occ_drivetrain occ_planar_control occ_teleop occ_measure \
+    occ_compose_run; do
   if [ ! -x "$bin/$needed" ]; then
     echo "[demo] cannot run: $bin/$needed is not built" >&2
     exit 3
   fi
 done
+
+# The control modes, one per line: name FF_ENABLED FF_MODE FB_ENABLED FB_MODE FB_INPUT
+# DT_INPUT (config/graphs/sim.yaml's variables), from the one table in src/compose/modes.h.
+modes=$("$bin/occ_compose_run" --list-modes)
 
 elapsed() { awk -v now="$(date +%s.%N)" -v t0="$1" 'BEGIN { printf "%.1f", now - t0 }'; }
 

@@ -38,6 +38,47 @@ def measure(run_dir, track, build):
     return json.loads(out.read_text())
 
 
+def reference_command(run_info, build):
+    """occ_compose_run --mode exact_position on the run's track and seed: the fight-free
+    reference (the simulator alone following q_m in position from ground truth), printed with
+    the judging limits of src/compose/removable.h. None if the run simulated another robot
+    than config/robot.yaml (the reference would not be the same robot)."""
+    sim = next(a for a in run_info["nodes"].values() if Path(a[0]).name == "occ_sim")
+    opt = lambda name, default: sim[sim.index(name) + 1] if name in sim else default
+    if Path(opt("--robot", "config/robot.yaml")).resolve() != Path("config/robot.yaml").resolve():
+        return None
+    return (str(Path(build) / "bin" / "occ_compose_run"), "--mode", "exact_position",
+            "--track", opt("--track", ""), "--seed", opt("--seed", "1"))
+
+
+def fight_free_reference(cmd):
+    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+
+
+def removable(run, uncontrolled, floor, margin):
+    """sim::RemovableReduction: 1 - (run - floor) / (uncontrolled - floor), None where the
+    uncontrolled run rises less than the margin above the floor."""
+    if uncontrolled - floor < margin:
+        return None
+    return 1.0 - (run - floor) / (uncontrolled - floor)
+
+
+def removable_fields(e, b, ref, limits):
+    """The removable measures of src/compose/removable.h (RemovablePeak, RemovableFight) of
+    edge e against the baseline run's edge b and the fight-free reference's edge ref."""
+    out = {"floor_nm": ref["common_nm"], "fight_floor_nm": ref["fight_nm"]}
+    peak = removable(e["peak_torque_nm"], b["peak_torque_nm"], ref["common_nm"], limits["margin_nm"])
+    why = None if peak is not None else "within margin"
+    if peak is not None and b["abs_peak_torque_nm"] >= limits["current_limit_nm"] - limits["noise_nm"]:
+        peak, why = None, "current limit"
+    fight = removable(e["fight_torque_nm"], b["fight_torque_nm"], ref["fight_nm"], limits["margin_nm"])
+    out["removable_reduction_percent"] = None if peak is None else 100.0 * peak
+    out["removable_not_applicable"] = why
+    out["removable_fight_reduction_percent"] = None if fight is None else 100.0 * fight
+    out["removable_fight_not_applicable"] = None if fight is not None else "within margin"
+    return out
+
+
 def profile_ratios(track_file, build):
     import yaml
     spec = yaml.safe_load(Path(track_file).read_text())["spec"]
@@ -110,7 +151,7 @@ def plot_run(name, run_dir, measures, track, build):
     plt.close(fig)
 
 
-def summarise(runs, baseline):
+def summarise(runs, baseline, references):
     base = runs.get(baseline)
     modes = {}
     for name, m in runs.items():
@@ -128,6 +169,9 @@ def summarise(runs, baseline):
                 out["reduction_percent"] = 100.0 * (1.0 - e["peak_torque_nm"] / b["peak_torque_nm"])
                 out["fight_reduction_percent"] = 100.0 * (
                     1.0 - e["fight_torque_nm"] / b["fight_torque_nm"])
+                ref = references.get(name)
+                if ref and i < len(ref["edges"]) and ref["edges"][i]:
+                    out.update(removable_fields(e, b, ref["edges"][i], ref))
             edges.append(out)
         errors = [max(e["speed_error_front_percent"], e["speed_error_rear_percent"])
                   for e in m["edges"] if e["measured"]]
@@ -141,18 +185,34 @@ def fmt(v, spec="{:.2f}"):
     return "-" if v is None else spec.format(v)
 
 
+def removable_cells(e):
+    def cell(value, why):
+        if value is not None:
+            return fmt(value, "{:.0f} %")
+        return {"within margin": "n/a (m)", "current limit": "n/a (c)"}.get(why, "-")
+    return (f"{fmt(e.get('floor_nm'))} "
+            f"| {cell(e.get('removable_reduction_percent'), e.get('removable_not_applicable'))} "
+            f"| {fmt(e.get('fight_floor_nm'))} "
+            f"| {cell(e.get('removable_fight_reduction_percent'), e.get('removable_fight_not_applicable'))}")
+
+
 def markdown(summary):
     lines = ["# OCC run summary", "",
              f"Reductions are against the run `{summary['baseline']}` (docs/DESIGN.md §8).", "",
+             "Removable: above the fight-free reference's floor (src/compose/removable.h); n/a "
+             "where the baseline run rises less than the margin above it (m) or reaches the "
+             "current limit (c).", "",
              "| run | edge | peak [N m] | abs peak [N m] | reduction | fight [N m] | fight red. "
-             "| common [N m] | spring peak [N m] |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| common [N m] | spring peak [N m] | floor [N m] | removable red. | fight floor [N m] "
+             "| removable fight red. |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, m in summary["modes"].items():
         for e in m["edges"]:
             lines.append(f"| {name} | {e['kind']} {e['gamma_deg']:.0f}° | {fmt(e['peak_torque_nm'])} "
                          f"| {fmt(e['abs_peak_torque_nm'])} | {fmt(e['reduction_percent'], '{:.0f} %')} "
                          f"| {fmt(e['fight_torque_nm'])} | {fmt(e['fight_reduction_percent'], '{:.0f} %')} "
-                         f"| {fmt(e['common_torque_nm'])} | {fmt(e['spring_peak_torque_nm'])} |")
+                         f"| {fmt(e['common_torque_nm'])} | {fmt(e['spring_peak_torque_nm'])} "
+                         f"| {removable_cells(e)} |")
     lines += ["", "| run | slip | speed error (max over edges, pairs) |", "|---|---|---|"]
     for name, m in summary["modes"].items():
         lines.append(f"| {name} | {fmt(m['slip_percent'], '{:.3f} %')} "
@@ -168,21 +228,25 @@ def main():
     p.add_argument("--build", default="build/default")
     p.add_argument("--no-plots", action="store_true")
     args = p.parse_args()
-    runs = {}
+    runs, references, by_track = {}, {}, {}
     for r in args.runs:
         run_dir = Path(r)
         try:
             info = json.loads((run_dir / "run.json").read_text())
             track = find_track(info)
             runs[run_dir.name] = measure(run_dir, track, args.build)
+            cmd = reference_command(info, args.build)
+            if cmd and cmd not in by_track:
+                by_track[cmd] = fight_free_reference(cmd)
+            references[run_dir.name] = by_track.get(cmd)
             if not args.no_plots:
                 plot_run(run_dir.name, run_dir, runs[run_dir.name], track, args.build)
-        except (OSError, ValueError, subprocess.CalledProcessError) as e:
+        except (OSError, ValueError, StopIteration, subprocess.CalledProcessError) as e:
             print(f"occ report: {run_dir}: {e}", file=sys.stderr)
             return 1
     out = Path(args.out) if args.out else Path(args.runs[0]).resolve().parent
     out.mkdir(parents=True, exist_ok=True)
-    summary = summarise(runs, args.baseline)
+    summary = summarise(runs, args.baseline, references)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     md = markdown(summary)
     (out / "summary.md").write_text(md)
