@@ -83,6 +83,116 @@ void ReadLog(const std::string& file, std::map<int64_t, Tick>* ticks,
   }
 }
 
+// Per tick with both wheel state and truth: the §8 sample, and beside it the spring
+// torques and the commanded and measured wheel speeds (positive = forward).
+struct TickSeries {
+  std::vector<sim::MeasureSample> samples;
+  std::vector<std::array<double, 4>> spring, cmd_speed, meas_speed;
+};
+
+TickSeries SeriesOf(const std::map<int64_t, Tick>& ticks, const RobotConfig& robot,
+                    RunReport* report) {
+  TickSeries out;
+  const double r = robot.geometry.wheel_radius_m;
+  for (const auto& [seq, t] : ticks) {
+    if (!t.has_wheel || !t.has_truth) continue;
+    sim::MeasureSample s;
+    s.time_s = t.truth.utime * 1e-6;
+    for (int m = 0; m < 4; ++m) s.wheel_torque_nm[m] = t.wheel.torque_nm[m];
+    s.s_lead_m = t.truth.s_front_m;
+    s.s_trail_m = t.truth.s_rear_m;
+    out.samples.push_back(s);
+    std::array<double, 4> sp{}, cs{}, ms{};
+    for (int m = 0; m < 4; ++m) {
+      sp[m] = t.truth.spring_torque_nm[m];
+      ms[m] = t.wheel.speed_m_s[m];
+      cs[m] =
+          t.has_cmd ? robot.motor_sign[m] * t.cmd.velocity_rad_s[m] / robot.gear_ratio * r : NAN;
+    }
+    out.spring.push_back(sp);
+    out.cmd_speed.push_back(cs);
+    out.meas_speed.push_back(ms);
+    report->series.push_back(
+        {s.time_s, s.s_lead_m, s.wheel_torque_nm, sp, ms, t.ff_q_motor, t.fb_correction_m_s});
+  }
+  return out;
+}
+
+// Real distance (Table D.1): the net wheel-centre travel along the profile, the same
+// definition as the simulator's tests (sim/physics/run.cc); path_length_m would also count
+// the small back-and-forth of the body over a convex apex. Slip from the motor positions.
+void DistanceAndSlip(const std::map<int64_t, Tick>& ticks,
+                     const std::vector<occ::motor_state_t>& states, const RobotConfig& robot,
+                     RunReport* report) {
+  const auto& first_truth = ticks.begin()->second.truth;
+  const auto& last_truth = ticks.rbegin()->second.truth;
+  report->distance_m = 0.5 * ((last_truth.s_front_m - first_truth.s_front_m) +
+                              (last_truth.s_rear_m - first_truth.s_rear_m));
+  std::array<double, 4> travel{};
+  for (int m = 0; m < 4; ++m) {
+    travel[m] =
+        robot.motor_sign[m] * (states.back().position_rad[m] - states.front().position_rad[m]);
+  }
+  report->slip =
+      sim::Slip(travel, robot.gear_ratio, robot.geometry.wheel_radius_m, report->distance_m);
+}
+
+// Ground truth beside the measure: the same window and baseline on the spring torques.
+void SpringPeaks(const TickSeries& t, const sim::EdgeSpan& span, EdgeReport* e) {
+  const sim::EdgeMeasures& m = e->torque;
+  std::array<std::vector<double>, 4> base;
+  const double baseline_start = span.begin_s_m - sim::kEdgeMargin_m - sim::kBaselineTravel_m;
+  for (size_t k = 0; k < m.window_begin; ++k) {
+    if (t.samples[k].s_lead_m < baseline_start) continue;
+    for (int i = 0; i < 4; ++i) base[i].push_back(std::abs(t.spring[k][i]));
+  }
+  for (size_t k = m.window_begin; k < m.window_end; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      e->spring_abs_peak_nm = std::max(e->spring_abs_peak_nm, std::abs(t.spring[k][i]));
+      e->spring_peak_nm = std::max(e->spring_peak_nm, std::abs(t.spring[k][i]) - Median(base[i]));
+    }
+  }
+}
+
+// RMS relative speed error per pair over the window, where the command is meaningful (a
+// stopped motor has none).
+void SpeedErrors(const TickSeries& t, EdgeReport* e) {
+  double sq_front = 0, sq_rear = 0;
+  int n = 0;
+  for (size_t k = e->torque.window_begin; k < e->torque.window_end; ++k) {
+    const double cf = 0.5 * (t.cmd_speed[k][0] + t.cmd_speed[k][1]);
+    const double cr = 0.5 * (t.cmd_speed[k][2] + t.cmd_speed[k][3]);
+    const double mf = 0.5 * (t.meas_speed[k][0] + t.meas_speed[k][1]);
+    const double mr = 0.5 * (t.meas_speed[k][2] + t.meas_speed[k][3]);
+    if (std::isfinite(cf) && std::abs(cf) > 1e-5 && std::isfinite(cr) && std::abs(cr) > 1e-5) {
+      sq_front += std::pow((cf - mf) / cf, 2);
+      sq_rear += std::pow((cr - mr) / cr, 2);
+      ++n;
+    }
+  }
+  if (n > 0) {
+    e->speed_error_front = std::sqrt(sq_front / n);
+    e->speed_error_rear = std::sqrt(sq_rear / n);
+  }
+}
+
+EdgeReport EdgeOf(const kin::OffsetPath& path, const sim::EdgeSpan& span, const TickSeries& t) {
+  EdgeReport e;
+  e.begin_s_m = span.begin_s_m;
+  e.end_s_m = span.end_s_m;
+  const double turn_deg = TurnWithin(path, span.begin_s_m, span.end_s_m) * 180.0 / M_PI;
+  e.gamma_deg = 180.0 - turn_deg;
+  e.kind = turn_deg > 0 ? "concave" : "convex";
+  const auto measured = sim::MeasureEdge(t.samples, {span.begin_s_m, span.end_s_m});
+  if (measured) {
+    e.measured = true;
+    e.torque = *measured;
+    SpringPeaks(t, span, &e);
+    SpeedErrors(t, &e);
+  }
+  return e;
+}
+
 }  // namespace
 
 RunReport MeasureRun(const std::string& log, const std::string& track_file,
@@ -98,93 +208,15 @@ RunReport MeasureRun(const std::string& log, const std::string& track_file,
   ReadLog(log, &ticks, &states);
   if (states.size() < 2)
     throw std::runtime_error(log + ": fewer than two OCC_MOTOR_STATE messages");
-
-  std::vector<sim::MeasureSample> samples;
-  std::vector<std::array<double, 4>> spring, cmd_speed, meas_speed;
-  const double r = robot.geometry.wheel_radius_m;
-  for (const auto& [seq, t] : ticks) {
-    if (!t.has_wheel || !t.has_truth) continue;
-    sim::MeasureSample s;
-    s.time_s = t.truth.utime * 1e-6;
-    for (int m = 0; m < 4; ++m) s.wheel_torque_nm[m] = t.wheel.torque_nm[m];
-    s.s_lead_m = t.truth.s_front_m;
-    s.s_trail_m = t.truth.s_rear_m;
-    samples.push_back(s);
-    std::array<double, 4> sp{}, cs{}, ms{};
-    for (int m = 0; m < 4; ++m) {
-      sp[m] = t.truth.spring_torque_nm[m];
-      ms[m] = t.wheel.speed_m_s[m];
-      cs[m] =
-          t.has_cmd ? robot.motor_sign[m] * t.cmd.velocity_rad_s[m] / robot.gear_ratio * r : NAN;
-    }
-    spring.push_back(sp);
-    cmd_speed.push_back(cs);
-    meas_speed.push_back(ms);
-    report.series.push_back(
-        {s.time_s, s.s_lead_m, s.wheel_torque_nm, sp, ms, t.ff_q_motor, t.fb_correction_m_s});
-  }
-  if (samples.empty()) {
+  const TickSeries series = SeriesOf(ticks, robot, &report);
+  if (series.samples.empty()) {
     throw std::runtime_error(log + ": no tick has both OCC_WHEEL_STATE and OCC_SIM_TRUTH");
   }
-  report.ticks = static_cast<int64_t>(samples.size());
-  report.sim_time_s = samples.back().time_s - samples.front().time_s;
-  const auto& first_truth = ticks.begin()->second.truth;
-  const auto& last_truth = ticks.rbegin()->second.truth;
-  // Real distance (Table D.1): the net wheel-centre travel along the profile, the same
-  // definition as the simulator's tests (sim/physics/run.cc); path_length_m would also
-  // count the small back-and-forth of the body over a convex apex.
-  report.distance_m = 0.5 * ((last_truth.s_front_m - first_truth.s_front_m) +
-                             (last_truth.s_rear_m - first_truth.s_rear_m));
-
-  std::array<double, 4> travel{};
-  for (int m = 0; m < 4; ++m) {
-    travel[m] =
-        robot.motor_sign[m] * (states.back().position_rad[m] - states.front().position_rad[m]);
-  }
-  report.slip = sim::Slip(travel, robot.gear_ratio, r, report.distance_m);
-
+  report.ticks = static_cast<int64_t>(series.samples.size());
+  report.sim_time_s = series.samples.back().time_s - series.samples.front().time_s;
+  DistanceAndSlip(ticks, states, robot, &report);
   for (const sim::EdgeSpan& span : sim::CornerEdges(path, robot.geometry.wheel_distance_m)) {
-    EdgeReport e;
-    e.begin_s_m = span.begin_s_m;
-    e.end_s_m = span.end_s_m;
-    const double turn_deg = TurnWithin(path, span.begin_s_m, span.end_s_m) * 180.0 / M_PI;
-    e.gamma_deg = 180.0 - turn_deg;
-    e.kind = turn_deg > 0 ? "concave" : "convex";
-    const auto measured = sim::MeasureEdge(samples, {span.begin_s_m, span.end_s_m});
-    if (measured) {
-      e.measured = true;
-      e.torque = *measured;
-      // Ground truth beside it: the same window and baseline on the spring torques.
-      std::array<std::vector<double>, 4> base;
-      const double baseline_start = span.begin_s_m - sim::kEdgeMargin_m - sim::kBaselineTravel_m;
-      for (size_t k = 0; k < measured->window_begin; ++k) {
-        if (samples[k].s_lead_m < baseline_start) continue;
-        for (int m = 0; m < 4; ++m) base[m].push_back(std::abs(spring[k][m]));
-      }
-      double sq_front = 0, sq_rear = 0;
-      int n = 0;
-      for (size_t k = measured->window_begin; k < measured->window_end; ++k) {
-        for (int m = 0; m < 4; ++m) {
-          e.spring_abs_peak_nm = std::max(e.spring_abs_peak_nm, std::abs(spring[k][m]));
-          e.spring_peak_nm = std::max(e.spring_peak_nm, std::abs(spring[k][m]) - Median(base[m]));
-        }
-        const double cf = 0.5 * (cmd_speed[k][0] + cmd_speed[k][1]);
-        const double cr = 0.5 * (cmd_speed[k][2] + cmd_speed[k][3]);
-        const double mf = 0.5 * (meas_speed[k][0] + meas_speed[k][1]);
-        const double mr = 0.5 * (meas_speed[k][2] + meas_speed[k][3]);
-        // Relative error where the command is meaningful (a stopped motor has none).
-        if (std::isfinite(cf) && std::abs(cf) > 1e-5 && std::isfinite(cr) && std::abs(cr) > 1e-5) {
-          sq_front += std::pow((cf - mf) / cf, 2);
-          sq_rear += std::pow((cr - mr) / cr, 2);
-          ++n;
-        }
-      }
-      if (n > 0) {
-        e.speed_error_front = std::sqrt(sq_front / n);
-        e.speed_error_rear = std::sqrt(sq_rear / n);
-      }
-    }
-    report.edges.push_back(e);
+    report.edges.push_back(EdgeOf(path, span, series));
   }
   return report;
 }
