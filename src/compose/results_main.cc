@@ -112,7 +112,7 @@ void Header(std::ostream& o, const GroundRuns& first) {
     << " N m).\n\n"
     << "Targets (test/feedback/feedback_targets_test.cc): fb >= 60 % of the removable part and "
        ">= 80 % of the removable fight; ff_fb >= 75 % and >= 90 %; ff_fb with 5 % radius and "
-       "5 deg angle errors >= 60 % of the removable part.\n\n"
+       "5 deg angle errors >= 60 % and >= 60 %.\n\n"
     << "| ground | edge | uncontrolled edge peak (abs) N m | uncontrolled fight N m | floor N m "
        "| fight floor N m |";
   const auto& modes = occ::compose::ControlModes();

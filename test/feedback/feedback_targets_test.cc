@@ -55,14 +55,14 @@ void ExpectRemoves(const Removable& r, double target, const std::string& what) {
 // `run` meets `target` at every edge of the ground, against the uncontrolled run and the
 // fight-free reference on the same (edited) robot and track.
 void ExpectTargetsAtEveryEdge(const std::string& track, const Stages& stages, Target target,
-                              const Edit& edit = {}) {
+                              const Edit& edit = {}, const std::string& label = "") {
   const RunResult none = RunMode(track, Uncontrolled(), edit);
   const RunResult run = RunMode(track, stages, edit);
   const Reference floor = Floor(track, edit);
   const JudgeLimits limits = LimitsOf(LoadComposeConfig(".", track, stages));
   ASSERT_EQ(floor.edges.size(), run.edges.size());
   for (size_t i = 0; i < floor.edges.size(); ++i) {
-    const std::string what = track + " edge " + std::to_string(i);
+    const std::string what = track + label + " edge " + std::to_string(i);
     const sim::EdgeMeasures& u = Edge(none, i);
     ExpectRemoves(RemovablePeak(Edge(run, i), u, floor.edges[i], limits), target.part,
                   what + ", removable part of the edge peak");
@@ -86,7 +86,9 @@ TEST(FeedbackTargets, FeedbackOnExactFeedforwardMeetsItsTargetsAtEveryEdgeAndOri
 
 TEST(FeedbackTargets, FivePercentRadiusAndFiveDegreeAngleErrors) {
   for (double scale : {1.05, 0.95}) {
-    ExpectTargetsAtEveryEdge(kHorizontal, FfFb(), kPerturbed, Perturbed({scale, -5.0}));
+    char label[48];
+    std::snprintf(label, sizeof label, ", radius x%.2f, angle -5 deg", scale);
+    ExpectTargetsAtEveryEdge(kHorizontal, FfFb(), kPerturbed, Perturbed({scale, -5.0}), label);
   }
 }
 
