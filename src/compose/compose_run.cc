@@ -97,9 +97,11 @@ struct Options {
 void AddOptions(CLI::App* app, Options* o) {
   app->add_option("--repo", o->repo, "repository root (config/ is read from here)");
   app->add_option("--track", o->track_file, "track file")->check(CLI::ExistingFile);
-  app->add_option("--mode", o->mode,
-                  "uncontrolled, ff_thesis, ff_exact, fb_thesis, fb, ff_fb (compose/modes.h), "
-                  "exact_ratio, exact_position");
+  std::string modes;
+  for (const occ::compose::ControlMode& m : occ::compose::ControlModes()) {
+    modes += std::string(m.name) + ", ";
+  }
+  app->add_option("--mode", o->mode, modes + "exact_ratio, exact_position");
   app->add_flag("--list-modes", o->list_modes,
                 "print the mode table (name FF_ENABLED FF_MODE FB_ENABLED FB_MODE FB_INPUT "
                 "DT_INPUT) and exit");
