@@ -22,7 +22,7 @@ vars:
   DT_INPUT: OCC_WHEEL_FB
 nodes:
   - name: composed
-    command: occ_composed --stages ${STAGES} --robot ${REPO}/config/robot.yaml --planar-config ${REPO}/config/planar_control.yaml --teleop-sync-from-start --teleop-sync-wait-s 1.0 --ff-config ${REPO}/config/feedforward.yaml --ff-mode ${FF_MODE} --ff-input OCC_WHEEL_PLAN --ff-output OCC_WHEEL_FF --fb-config ${REPO}/config/feedback.yaml --fb-mode ${FB_MODE} --fb-input ${FB_INPUT} --fb-output OCC_WHEEL_FB --dt-config ${REPO}/config/drivetrain.yaml --dt-setpoint-channel ${DT_INPUT} --dt-setpoint-sync-wait-s 1.0
+    command: occ_composed --stages ${STAGES} --robot ${REPO}/config/robot.yaml --planar-config ${REPO}/config/planar_control.yaml --planar-teleop-sync-from-start --planar-teleop-sync-wait-s 1.0 --ff-config ${REPO}/config/feedforward.yaml --ff-mode ${FF_MODE} --ff-input OCC_WHEEL_PLAN --ff-output OCC_WHEEL_FF --fb-config ${REPO}/config/feedback.yaml --fb-mode ${FB_MODE} --fb-input ${FB_INPUT} --fb-output OCC_WHEEL_FB --dt-config ${REPO}/config/drivetrain.yaml --dt-setpoint-channel ${DT_INPUT} --dt-setpoint-sync-wait-s 1.0
     host: robot
   - name: teleop
     command: occ_teleop --source mission --mission ${REPO}/${MISSION}

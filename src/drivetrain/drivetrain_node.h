@@ -16,6 +16,7 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/stage.h"
 #include "common/tick_join.h"
 #include "drivetrain/drivetrain_manager.h"
 #include "occ/motor_state_t.hpp"
@@ -23,7 +24,7 @@
 
 namespace occ::drivetrain {
 
-class DrivetrainNode {
+class DrivetrainNode : public StageNode {
  public:
   // Subscribes on `lcm` (which must outlive the node); set-points on `setpoint_channel`.
   // `queue_capacity`: of each subscription (common/node.h kControlQueue; deeper in a replay).
@@ -32,12 +33,12 @@ class DrivetrainNode {
   DrivetrainNode(const DrivetrainNode&) = delete;
   DrivetrainNode& operator=(const DrivetrainNode&) = delete;
 
-  const HealthCounters& counters() const { return counters_; }
+  const HealthCounters& counters() const override { return counters_; }
 
   // Handles the waiting ticks if their wait has expired at monotonic time `now_us`.
-  void OnWall(int64_t now_us) { join_.OnWall(now_us); }
+  void OnWall(int64_t now_us) override { join_.OnWall(now_us); }
   // Monotonic time at which OnWall() must run next, or -1 if no tick waits.
-  int64_t deadline_us() const { return join_.deadline_us(); }
+  int64_t deadline_us() const override { return join_.deadline_us(); }
   size_t waiting() const { return join_.waiting(); }
 
  private:

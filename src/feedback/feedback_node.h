@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/stage.h"
 #include "common/tick_join.h"
 #include "feedback/feedback_controller.h"
 #include "occ/wheel_speeds_t.hpp"
@@ -17,7 +18,7 @@
 
 namespace occ::feedback {
 
-class FeedbackNode {
+class FeedbackNode : public StageNode {
  public:
   // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
   // subscription (common/node.h kControlQueue; deeper in a replay).
@@ -26,7 +27,7 @@ class FeedbackNode {
   FeedbackNode(const FeedbackNode&) = delete;
   FeedbackNode& operator=(const FeedbackNode&) = delete;
 
-  const HealthCounters& counters() const { return counters_; }
+  const HealthCounters& counters() const override { return counters_; }
 
  private:
   void Feed(const occ::wheel_state_t& msg);

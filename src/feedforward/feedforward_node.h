@@ -14,6 +14,7 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/stage.h"
 #include "common/tick_join.h"
 #include "feedforward/feedforward_controller.h"
 #include "occ/obstacle_t.hpp"
@@ -22,7 +23,7 @@
 
 namespace occ::ff {
 
-class FeedforwardNode {
+class FeedforwardNode : public StageNode {
  public:
   // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
   // subscription (common/node.h kControlQueue; deeper in a replay).
@@ -31,7 +32,7 @@ class FeedforwardNode {
   FeedforwardNode(const FeedforwardNode&) = delete;
   FeedforwardNode& operator=(const FeedforwardNode&) = delete;
 
-  const HealthCounters& counters() const { return counters_; }
+  const HealthCounters& counters() const override { return counters_; }
 
  private:
   void Process(const occ::wheel_speeds_t& msg);

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "common/node.h"
+#include "common/stage.h"
 #include "common/tick_join.h"
 #include "occ/teleop_t.hpp"
 #include "occ/wheel_state_t.hpp"
@@ -23,7 +24,7 @@
 
 namespace occ::planar {
 
-class PlanarNode {
+class PlanarNode : public StageNode {
  public:
   // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
   // subscription (common/node.h kControlQueue; deeper in a replay).
@@ -31,12 +32,12 @@ class PlanarNode {
   PlanarNode(const PlanarNode&) = delete;
   PlanarNode& operator=(const PlanarNode&) = delete;
 
-  const HealthCounters& counters() const { return counters_; }
+  const HealthCounters& counters() const override { return counters_; }
 
   // Plans a tick whose wait for its teleop command has expired at monotonic time `now_us`.
-  void OnWall(int64_t now_us) { join_.OnWall(now_us); }
+  void OnWall(int64_t now_us) override { join_.OnWall(now_us); }
   // Monotonic time at which OnWall() must run next, or -1 if nothing waits.
-  int64_t deadline_us() const { return join_.deadline_us(); }
+  int64_t deadline_us() const override { return join_.deadline_us(); }
   bool waiting() const { return join_.waiting() > 0; }
 
  private:
