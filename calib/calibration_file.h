@@ -1,6 +1,6 @@
 // The calibration tool's outputs: the calibration YAML that the drivetrain manager and
 // the feedback node load (--calibration FILE), the markdown report and the CSV series
-// behind its plots (calib/README.md shows the file format).
+// behind its plots (calib/README.md lists its sections; docs/results/calib.md shows one).
 #pragma once
 
 #include <string>

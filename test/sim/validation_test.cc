@@ -110,7 +110,7 @@ TEST(Validation, EqualSpeedsPeakAtEveryEdgeAndSteeperEdgesPeakHigher) {
 // (docs/DESIGN.md §8: >= 90 % fight reduction); what remains of the edge peak is common-mode.
 // Printed for every edge of every track, with the remaining edge peak and common-mode
 // part. Asserted where the physics allows it on the §8 (current-based) measure; three
-// edges miss it for reasons measured in sim/README.md ("Validation 4"):
+// edges miss it for reasons measured in docs/results/sim.md ("Validation 4"):
 // - the reference apex and the I-profile: the common-mode load swings while one pair's
 //   motor Jacobian passes through zero. Speed targets let the springs share it in
 //   proportion to the Jacobians (a true spring fight, 0.60 / 0.65 N m); shared equally
@@ -173,7 +173,7 @@ TEST(Validation, MotorRatioFollowedInPositionRemovesTheSpringFightAtEveryEdge) {
   }
 }
 
-// ---- The reported wheel torque rebuilt from ground truth (sim/README.md "Validation 4") --
+// ---- The reported wheel torque rebuilt from ground truth (docs/results/sim.md "Validation 4") --
 
 // A run on the reference track with its truth and the term-by-term rebuild of every
 // tick's reported torque (DecomposeReportedTorque), at the validation runs' 500 Hz tick.
