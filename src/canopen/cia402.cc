@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "canopen/enum_names.h"
+#include "common/enum_names.h"
 
 namespace occ::canopen::cia402 {
 namespace {

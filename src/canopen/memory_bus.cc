@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "canopen/enum_names.h"
+#include "common/enum_names.h"
 
 namespace occ::canopen {
 namespace {

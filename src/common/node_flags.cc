@@ -21,4 +21,9 @@ void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& 
       ->check(CLI::Range(0.0, 10.0));
 }
 
+void AddConfigFlag(CLI::App& app, const std::string& prefix, std::string* file,
+                   const std::string& what) {
+  app.add_option("--" + prefix + "config", *file, what)->capture_default_str();
+}
+
 }  // namespace occ

@@ -19,4 +19,8 @@ void AddLcmQueueFlag(CLI::App& app, int* capacity);
 void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& config_key,
                      double* value);
 
+// --<prefix>config FILE: a stage's config file; `what` names it in --help.
+void AddConfigFlag(CLI::App& app, const std::string& prefix, std::string* file,
+                   const std::string& what);
+
 }  // namespace occ

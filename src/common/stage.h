@@ -22,6 +22,9 @@ namespace occ {
 // A stage's node: its health, and the wall-clock deadline of a tick it waits on.
 class StageNode {
  public:
+  StageNode() = default;
+  StageNode(const StageNode&) = delete;  // it subscribed with `this`
+  StageNode& operator=(const StageNode&) = delete;
   virtual ~StageNode() = default;
   virtual const HealthCounters& counters() const = 0;
   // Handles what waits on a deadline that has passed at monotonic time `now_us`.

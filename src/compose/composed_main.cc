@@ -24,7 +24,7 @@
 namespace {
 
 struct Hosted {
-  occ::Stage* stage;
+  std::unique_ptr<occ::Stage> stage;
   const char* prefix;
 };
 
@@ -37,12 +37,11 @@ int main(int argc, char** argv) {
   std::string lcm_url, name = "composed", robot_file = "config/robot.yaml";
   std::vector<std::string> chosen;
   int queue = occ::kControlQueue;
-  occ::planar::PlanarStage planar;
-  occ::ff::FeedforwardStage feedforward;
-  occ::feedback::FeedbackStage feedback;
-  occ::drivetrain::DrivetrainStage drivetrain;
-  const std::vector<Hosted> all = {
-      {&planar, "planar-"}, {&feedforward, "ff-"}, {&feedback, "fb-"}, {&drivetrain, "dt-"}};
+  std::vector<Hosted> all;  // in cascade order
+  all.push_back({occ::planar::MakePlanarStage(), "planar-"});
+  all.push_back({occ::ff::MakeFeedforwardStage(), "ff-"});
+  all.push_back({occ::feedback::MakeFeedbackStage(), "fb-"});
+  all.push_back({occ::drivetrain::MakeDrivetrainStage(), "dt-"});
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
   app.add_option("--name", name, "name of this process in OCC_HEALTH")->capture_default_str();
   app.add_option("--stages", chosen, "stages to host, comma separated")

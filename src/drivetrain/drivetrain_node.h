@@ -30,8 +30,6 @@ class DrivetrainNode : public StageNode {
   // `queue_capacity`: of each subscription (common/node.h kControlQueue; deeper in a replay).
   DrivetrainNode(lcm::LCM& lcm, const DrivetrainConfig& config, const DrivetrainModel& model,
                  const std::string& setpoint_channel, int queue_capacity = kControlQueue);
-  DrivetrainNode(const DrivetrainNode&) = delete;
-  DrivetrainNode& operator=(const DrivetrainNode&) = delete;
 
   const HealthCounters& counters() const override { return counters_; }
 

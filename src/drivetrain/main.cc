@@ -6,8 +6,8 @@
 #include "drivetrain/drivetrain_stage.h"
 
 int main(int argc, char** argv) {
-  occ::drivetrain::DrivetrainStage stage;
+  const std::unique_ptr<occ::Stage> stage = occ::drivetrain::MakeDrivetrainStage();
   return occ::RunStageMain(
-      stage, "OCC drivetrain manager: motor state -> wheel state, set-points -> motor commands",
+      *stage, "OCC drivetrain manager: motor state -> wheel state, set-points -> motor commands",
       argc, argv);
 }

@@ -1,9 +1,9 @@
 // Wiring of the feedback controller to LCM, for occ_feedback and occ_composed alike:
 //   OCC_WHEEL_STATE + set-points (input channel) in; corrected set-points (output
 //   channel, same seq/utime) and OCC_FB_STATUS out, one each per input set-point.
-// Join (common/tick_join.h): wheel states wait until the set-points of their tick arrive,
-// and set-points that overtake their tick's wheel state wait for it until the next
-// set-points, so the output does not depend on arrival timing.
+// Join (common/tick_join.h): the set-points are the ticks; a wheel state is held until
+// the set-points of its tick come, and set-points that overtake their tick's wheel state
+// wait for it until the next set-points, so the output does not depend on arrival timing.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -24,8 +24,6 @@ class FeedbackNode : public StageNode {
   // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
                std::string output_channel, int queue_capacity = kControlQueue);
-  FeedbackNode(const FeedbackNode&) = delete;
-  FeedbackNode& operator=(const FeedbackNode&) = delete;
 
   const HealthCounters& counters() const override { return counters_; }
 

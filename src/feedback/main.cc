@@ -7,6 +7,6 @@
 #include "feedback/feedback_stage.h"
 
 int main(int argc, char** argv) {
-  occ::feedback::FeedbackStage stage;
-  return occ::RunStageMain(stage, "OCC feedback: front/rear torque comparison", argc, argv);
+  const std::unique_ptr<occ::Stage> stage = occ::feedback::MakeFeedbackStage();
+  return occ::RunStageMain(*stage, "OCC feedback: front/rear torque comparison", argc, argv);
 }

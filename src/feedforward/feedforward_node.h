@@ -29,8 +29,6 @@ class FeedforwardNode : public StageNode {
   // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config, std::string input_channel,
                   std::string output_channel, int queue_capacity = kControlQueue);
-  FeedforwardNode(const FeedforwardNode&) = delete;
-  FeedforwardNode& operator=(const FeedforwardNode&) = delete;
 
   const HealthCounters& counters() const override { return counters_; }
 

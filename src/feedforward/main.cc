@@ -7,8 +7,8 @@
 #include "feedforward/feedforward_stage.h"
 
 int main(int argc, char** argv) {
-  occ::ff::FeedforwardStage stage;
+  const std::unique_ptr<occ::Stage> stage = occ::ff::MakeFeedforwardStage();
   return occ::RunStageMain(
-      stage, "OCC feedforward: plan + encoders + obstacle announcements -> wheel set-points", argc,
+      *stage, "OCC feedforward: plan + encoders + obstacle announcements -> wheel set-points", argc,
       argv);
 }

@@ -6,11 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/enum_names.h"
 #include "common/node.h"
 
 namespace occ::launch {
@@ -69,21 +71,9 @@ int DecodeStatus(int status) {
 }  // namespace
 
 const char* ToString(NodeState s) {
-  switch (s) {
-    case NodeState::kWaiting:
-      return "waiting";
-    case NodeState::kStarting:
-      return "starting";
-    case NodeState::kReady:
-      return "ready";
-    case NodeState::kStopping:
-      return "stopping";
-    case NodeState::kExited:
-      return "exited";
-    case NodeState::kFailed:
-      return "failed";
-  }
-  return "?";
+  static constexpr std::array<const char*, 6> kNames = {"waiting",  "starting", "ready",
+                                                        "stopping", "exited",   "failed"};
+  return EnumName(s, kNames, "?");
 }
 
 Supervisor::Supervisor(const Graph& graph, SupervisorOptions options)

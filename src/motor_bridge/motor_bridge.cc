@@ -5,8 +5,8 @@
 
 #include "canopen/codec.h"
 #include "canopen/drive_profile.h"
-#include "canopen/enum_names.h"
 #include "canopen/pdo.h"
+#include "common/enum_names.h"
 #include "common/motor_status.h"
 
 namespace occ::motor_bridge {
@@ -30,7 +30,7 @@ constexpr std::array<const char*, 5> kDrivePhaseNames = {"booting", "configuring
 
 }  // namespace
 
-const char* ToString(DrivePhase p) { return canopen::EnumName(p, kDrivePhaseNames, "?"); }
+const char* ToString(DrivePhase p) { return EnumName(p, kDrivePhaseNames, "?"); }
 
 MotorBridge::MotorBridge(const MotorBridgeConfig& config, canopen::FrameTransport& bus)
     : config_(config),

@@ -6,8 +6,8 @@
 #include "planar_control/planar_stage.h"
 
 int main(int argc, char** argv) {
-  occ::planar::PlanarStage stage;
+  const std::unique_ptr<occ::Stage> stage = occ::planar::MakePlanarStage();
   return occ::RunStageMain(
-      stage, "OCC planar control: (v, omega) from teleop -> four wheel speeds per tick", argc,
+      *stage, "OCC planar control: (v, omega) from teleop -> four wheel speeds per tick", argc,
       argv);
 }

@@ -1,9 +1,11 @@
 #include "planar_control/planar_controller.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "common/config.h"
+#include "common/enum_names.h"
 
 namespace occ::planar {
 namespace {
@@ -90,19 +92,9 @@ double StopRampSeconds(const BodySpeed& body, double stop_linear_decel_m_s2,
 }
 
 const char* ToString(CommandState s) {
-  switch (s) {
-    case CommandState::kNone:
-      return "no command";
-    case CommandState::kActive:
-      return "running";
-    case CommandState::kDeadmanReleased:
-      return "deadman released";
-    case CommandState::kGoingStale:
-      return "teleop going stale";
-    case CommandState::kStale:
-      return "stale teleop";
-  }
-  return "?";
+  static constexpr std::array<const char*, 5> kNames = {"no command", "running", "deadman released",
+                                                        "teleop going stale", "stale teleop"};
+  return EnumName(s, kNames, "?");
 }
 
 bool PlanarController::SetCommand(const TeleopCommand& cmd, int64_t arrival_utime) {

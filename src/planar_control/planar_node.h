@@ -29,8 +29,6 @@ class PlanarNode : public StageNode {
   // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
   // subscription (common/node.h kControlQueue; deeper in a replay).
   PlanarNode(lcm::LCM& lcm, const PlanarConfig& config, int queue_capacity = kControlQueue);
-  PlanarNode(const PlanarNode&) = delete;
-  PlanarNode& operator=(const PlanarNode&) = delete;
 
   const HealthCounters& counters() const override { return counters_; }
 

@@ -7,7 +7,7 @@
 #include <array>
 #include <cstddef>
 
-namespace occ::canopen {
+namespace occ {
 
 template <typename Enum, std::size_t N>
 constexpr const char* EnumName(Enum value, const std::array<const char*, N>& names,
@@ -16,4 +16,4 @@ constexpr const char* EnumName(Enum value, const std::array<const char*, N>& nam
   return i < N ? names[i] : fallback;
 }
 
-}  // namespace occ::canopen
+}  // namespace occ
