@@ -105,12 +105,12 @@ double SupplyMargin(const RobotConfig& robot) {
   return c.kp_v_s_rad * 2.0 * kPi * c.rate_hz / robot.encoder_counts_per_rev;
 }
 
+// The one usable-motor rule (motor_status::Usable) and finite data. kNotReady and
+// kBusError need no test of their own: a drive that is not ready is not in Operation
+// Enabled, and a bus error that loses data sets kNoData.
 bool Usable(const occ::motor_state_t& m, int i) {
-  const int32_t bad = motor_status::kFault | motor_status::kHeartbeatLost | motor_status::kNoData |
-                      motor_status::kNotReady | motor_status::kBusError;
-  return (m.status[i] & motor_status::kOperationEnabled) != 0 && (m.status[i] & bad) == 0 &&
-         std::isfinite(m.position_rad[i]) && std::isfinite(m.current_a[i]) &&
-         std::isfinite(m.voltage_v[i]);
+  return motor_status::Usable(m.status[i]) && std::isfinite(m.position_rad[i]) &&
+         std::isfinite(m.current_a[i]) && std::isfinite(m.voltage_v[i]);
 }
 
 // Electrical samples of one stretch: means over short windows (README: the speed inside a

@@ -13,8 +13,3 @@ max_accel_m_s2: 0.5
 max_jerk_m_s3: 50.0
 # No set-point for 20 ms of tick time -> hold zero speed (10 ticks at 500 Hz).
 setpoint_timeout_s: 0.020
-# motor_state_t.status bits (src/common/motor_status.h): a motor's data is valid when all
-# required bits and no fault bits are set. 0x001 = Operation Enabled; 0x106 = Fault,
-# Heartbeat Lost, No Data. Warnings, EMCY and Quick Stop leave the data usable.
-status_required_bits: 0x001
-status_fault_bits: 0x106

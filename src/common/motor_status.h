@@ -1,6 +1,8 @@
 // Bits of occ::motor_state_t.status[i], set by the motor bridge per drive and tick
 // (the simulator sets kOperationEnabled only). A motor's data is usable when
-// kOperationEnabled is set and none of kFault, kHeartbeatLost, kNoData is.
+// kOperationEnabled is set and none of kFault, kHeartbeatLost, kNoData is: Usable() below is
+// the one rule, used by the drivetrain and the calibration alike. kNotReady never comes with
+// kOperationEnabled, and missing data is kNoData, so neither needs a test of its own.
 #pragma once
 
 #include <cstdint>

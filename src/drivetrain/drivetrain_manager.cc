@@ -14,10 +14,6 @@ DrivetrainConfig ReadConfig(const ConfigReader& c) {
   d.limits.max_accel_m_s2 = c.GetDouble("max_accel_m_s2", Range::Closed(1e-3, 100.0));
   d.limits.max_jerk_m_s3 = c.GetDouble("max_jerk_m_s3", Range::Closed(1e-3, 1e5));
   d.setpoint_timeout_s = c.GetDouble("setpoint_timeout_s", Range::Closed(1e-3, 1.0));
-  d.status.required =
-      static_cast<uint32_t>(c.GetInt("status_required_bits", d.status.required, 0, 0xFFFFFFFFLL));
-  d.status.fault =
-      static_cast<uint32_t>(c.GetInt("status_fault_bits", d.status.fault, 0, 0xFFFFFFFFLL));
   d.max_step_s = c.GetDouble("max_step_s", d.max_step_s, Range::Closed(1e-4, 1.0));
   d.setpoint_sync_wait_s =
       c.GetDouble("setpoint_sync_wait_s", d.setpoint_sync_wait_s, Range::Closed(0.0, 10.0));
@@ -60,7 +56,7 @@ MotorCommand DrivetrainManager::ZeroCommand(int64_t utime, int64_t seq) const {
 
 TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
   TickResult r;
-  r.wheel = MotorToWheel(m, model_, config_.status);
+  r.wheel = MotorToWheel(m, model_);
   r.invalid_wheels =
       static_cast<int>(std::count(r.wheel.valid.begin(), r.wheel.valid.end(), false));
   if (first_tick_utime_ < 0) first_tick_utime_ = m.utime;

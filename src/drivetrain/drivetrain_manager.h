@@ -17,10 +17,6 @@ struct DrivetrainConfig {
   ShaperLimits limits;
   // A set-point older than this at a motor tick (tick clock) -> hold zero speed.
   double setpoint_timeout_s = 0.020;
-  // A motor's data is usable when all of `status_required` and none of `status_fault`
-  // are set in its status (src/common/motor_status.h: Operation Enabled required;
-  // Fault, Heartbeat Lost, No Data invalidate).
-  StatusMasks status;
   // Upper bound on the dt between set-points used by the limits.
   double max_step_s = 0.05;
   // Lockstep graphs (drivetrain_node.h): how long (wall clock) a motor tick may wait for

@@ -84,8 +84,7 @@ DrivetrainModel ParseCalibration(const std::string& yaml, const std::string& ori
   return ReadCalibration(ConfigReader::FromString(yaml, origin), nominal);
 }
 
-WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model,
-                        const StatusMasks& masks) {
+WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model) {
   WheelState w;
   w.utime = m.utime;
   w.seq = m.seq;
@@ -93,9 +92,7 @@ WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model,
     const MotorModel& motor = model.motors[i];
     const bool finite = std::isfinite(m.position_rad[i]) && std::isfinite(m.velocity_rad_s[i]) &&
                         std::isfinite(m.current_a[i]);
-    const uint32_t status = static_cast<uint32_t>(m.status[i]);
-    const bool faulted = (status & masks.required) != masks.required || (status & masks.fault) != 0;
-    w.valid[i] = finite && !faulted;
+    w.valid[i] = finite && motor_status::Usable(m.status[i]);
     if (!w.valid[i]) continue;
     w.angle_rad[i] = motor.sign * m.position_rad[i] / model.gear_ratio;
     w.speed_m_s[i] = motor.sign * m.velocity_rad_s[i] / model.gear_ratio * model.wheel_radius_m;

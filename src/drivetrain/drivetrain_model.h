@@ -54,16 +54,10 @@ struct MotorState {
   std::array<int32_t, kNumWheels> status{};
 };
 
-// Bits of motor_state_t.status (values of src/common/motor_status.h).
-struct StatusMasks {
-  uint32_t required = 1u << 0;                         // kOperationEnabled
-  uint32_t fault = (1u << 1) | (1u << 2) | (1u << 8);  // kFault, kHeartbeatLost, kNoData
-};
-
-// Converts one tick. A wheel whose status lacks a required bit or has a fault bit, or
-// whose data is non-finite, gets valid = false and zeros (never NaN downstream).
-WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model,
-                        const StatusMasks& masks);
+// Converts one tick. A wheel whose status is not motor_status::Usable (the one rule:
+// src/common/motor_status.h), or whose data is non-finite, gets valid = false and zeros
+// (never NaN downstream).
+WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model);
 
 // Motor shaft target for a wheel rim speed.
 double RimSpeedToMotor(double speed_m_s, int wheel, const DrivetrainModel& model);

@@ -173,8 +173,24 @@ TEST(DrivetrainManager, DisabledSetpointRampsToZeroThenDisablesTheDrives) {
 TEST(DrivetrainConfig, ShippedConfigLoads) {
   const DrivetrainConfig c = LoadDrivetrainConfig("config/drivetrain.yaml");
   EXPECT_DOUBLE_EQ(c.setpoint_timeout_s, 0.020);
-  EXPECT_EQ(c.status.required, 0x1u);
-  EXPECT_EQ(c.status.fault, 0x106u);
+}
+
+// The usable-motor rule is motor_status::Usable, not configuration: the former status
+// mask keys are refused like any unknown key.
+TEST(DrivetrainConfig, FormerStatusMaskKeysAreRejectedNamingTheKey) {
+  for (const char* key : {"status_required_bits", "status_fault_bits"}) {
+    try {
+      ParseDrivetrainConfig(std::string("max_speed_m_s: 0.1\nmax_accel_m_s2: 0.5\n"
+                                        "max_jerk_m_s3: 50\nsetpoint_timeout_s: 0.02\n") +
+                                key + ": 0x106\n",
+                            "dt.yaml");
+      FAIL() << key;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string("dt.yaml: ") + key), std::string::npos) << what;
+      EXPECT_NE(what.find("unknown key"), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(DrivetrainConfig, ZeroJerkLimitIsRejectedNamingTheKey) {

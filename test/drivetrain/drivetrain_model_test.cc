@@ -44,7 +44,7 @@ TEST(DrivetrainModel, MirroredMotorCommandedForwardTurnsTheWheelForward) {
     // ... and reading that motor speed back gives a forward wheel.
     MotorState m = Enabled();
     m.velocity_rad_s[i] = motor;
-    const WheelState w = MotorToWheel(m, model, StatusMasks{});
+    const WheelState w = MotorToWheel(m, model);
     EXPECT_NEAR(w.speed_m_s[i], forward, 1e-15) << "wheel " << i;
   }
 }
@@ -63,7 +63,7 @@ TEST(DrivetrainModel, MotorStateConvertsToWheelAngleSpeedAndTorque) {
   m.position_rad = {264.0, -264.0, -528.0, 528.0};  // one and two wheel radians
   m.velocity_rad_s = {88.0, -88.0, -88.0, 88.0};
   m.current_a = {0.5, -0.5, -1.0, 1.0};
-  const WheelState w = MotorToWheel(m, model, StatusMasks{});
+  const WheelState w = MotorToWheel(m, model);
   EXPECT_EQ(w.utime, 123456);
   EXPECT_EQ(w.seq, 42);
   const double gain = 0.0134 * 264.0 * 0.65;
@@ -84,7 +84,7 @@ TEST(DrivetrainModel, FaultedOrDisabledOrNonFiniteMotorIsInvalidWithZeros) {
   m.status[kFrontLeft] = static_cast<int32_t>(kEnabled | kFault);
   m.status[kFrontRight] = 0;  // not Operation Enabled
   m.current_a[kRearRight] = std::numeric_limits<double>::quiet_NaN();
-  const WheelState w = MotorToWheel(m, model, StatusMasks{});
+  const WheelState w = MotorToWheel(m, model);
   EXPECT_FALSE(w.valid[kFrontLeft]);
   EXPECT_FALSE(w.valid[kFrontRight]);
   EXPECT_FALSE(w.valid[kRearRight]);
@@ -95,19 +95,19 @@ TEST(DrivetrainModel, FaultedOrDisabledOrNonFiniteMotorIsInvalidWithZeros) {
   }
 }
 
-TEST(DrivetrainModel, DefaultMasksAgreeWithMotorStatusUsable) {
+TEST(DrivetrainModel, ValidExactlyWhereMotorStatusUsable) {
   const DrivetrainModel model = Nominal();
   for (int32_t s = 0; s < (1 << 10); ++s) {
     MotorState m = Enabled();
     m.status[0] = s;
-    EXPECT_EQ(MotorToWheel(m, model, StatusMasks{}).valid[0], motor_status::Usable(s)) << s;
+    EXPECT_EQ(MotorToWheel(m, model).valid[0], motor_status::Usable(s)) << s;
   }
 }
 
 TEST(DrivetrainModel, WarningBitsLeaveTheDataValid) {
   MotorState m = Enabled();
   m.status[0] = static_cast<int32_t>(kEnabled | (1u << 4) | (1u << 3));  // warning, EMCY
-  EXPECT_TRUE(MotorToWheel(m, Nominal(), StatusMasks{}).valid[0]);
+  EXPECT_TRUE(MotorToWheel(m, Nominal()).valid[0]);
 }
 
 TEST(Calibration, PerMotorConstantsAndSignsApply) {
