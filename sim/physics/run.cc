@@ -100,22 +100,54 @@ std::array<double, kNumWheels> ExactPositionDrive::Targets(const Simulator& sim,
   return t;
 }
 
+LoopResult RunLoop(const Simulator& sim, double max_time_s,
+                   const std::function<MeasureSample()>& step) {
+  LoopResult out;
+  const std::array<double, kNumWheels> start = sim.sensors().position_rad;
+  const Truth start_truth = sim.truth();
+  double best_s = start_truth.s_front_m, best_time = sim.time_s();
+  const double t0 = sim.time_s();
+  while (sim.time_s() - t0 < max_time_s) {
+    out.samples.push_back(step());
+    const MeasureSample& m = out.samples.back();
+    if (m.s_lead_m > best_s + 1e-4) {
+      best_s = m.s_lead_m;
+      best_time = m.time_s;
+    } else if (m.time_s - best_time > 5.0) {
+      out.stalled = true;
+      break;
+    }
+    if (sim.finished()) {
+      out.finished = true;
+      break;
+    }
+  }
+  out.sim_s = sim.time_s() - t0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    out.motor_travel_rad[i] = sim.sensors().position_rad[i] - start[i];
+  }
+  // Net wheel-centre travel along the profile, as the thesis gets d_real from the
+  // measured displacement and the obstacle geometry (Table D.1); the ground-truth
+  // path_length_m integrates |v| and also counts back-and-forth motion.
+  const Truth end_truth = sim.truth();
+  out.real_distance_m = 0.5 * (end_truth.s_front_m - start_truth.s_front_m) +
+                        0.5 * (end_truth.s_rear_m - start_truth.s_rear_m);
+  return out;
+}
+
 RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_time_s,
                    bool keep_truth) {
   RunResult out;
   const RobotConfig& robot = sim->robot();
-  const std::array<double, kNumWheels> start = sim->sensors().position_rad;
-  const Truth start_truth = sim->truth();
-  double best_s = sim->truth().s_front_m, best_time = sim->time_s();
   const auto wall0 = std::chrono::steady_clock::now();
-  const double t0 = sim->time_s();
   ExactPositionDrive position(*sim);
-  while (sim->time_s() - t0 < max_time_s) {
+  LoopResult loop = RunLoop(*sim, max_time_s, [&] {
     const auto targets = drive == Drive::kEqual        ? EqualTargets(robot, speed_m_s)
                          : drive == Drive::kExactRatio ? ExactRatioTargets(*sim, speed_m_s)
                                                        : position.Targets(*sim, speed_m_s);
     const SensorReadings& s = sim->Step(targets);
     const Truth t = sim->truth();
+    if (keep_truth) out.truths.push_back(t);
     MeasureSample m;
     m.time_s = t.time_s;
     for (int i = 0; i < kNumWheels; ++i) {
@@ -123,31 +155,15 @@ RunResult RunTrack(Simulator* sim, Drive drive, double speed_m_s, double max_tim
     }
     m.s_lead_m = t.s_front_m;
     m.s_trail_m = t.s_rear_m;
-    out.samples.push_back(m);
-    if (keep_truth) out.truths.push_back(t);
-    if (t.s_front_m > best_s + 1e-4) {
-      best_s = t.s_front_m;
-      best_time = t.time_s;
-    } else if (t.time_s - best_time > 5.0) {
-      out.stalled = true;
-      break;
-    }
-    if (sim->finished()) {
-      out.finished = true;
-      break;
-    }
-  }
+    return m;
+  });
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  out.sim_s = sim->time_s() - t0;
-  for (int i = 0; i < kNumWheels; ++i) {
-    out.motor_travel_rad[i] = sim->sensors().position_rad[i] - start[i];
-  }
-  // Net wheel-centre travel along the profile, as the thesis gets d_real from the
-  // measured displacement and the obstacle geometry (Table D.1); the ground-truth
-  // path_length_m integrates |v| and also counts back-and-forth motion.
-  const Truth end_truth = sim->truth();
-  out.real_distance_m = 0.5 * (end_truth.s_front_m - start_truth.s_front_m) +
-                        0.5 * (end_truth.s_rear_m - start_truth.s_rear_m);
+  out.samples = std::move(loop.samples);
+  out.motor_travel_rad = loop.motor_travel_rad;
+  out.real_distance_m = loop.real_distance_m;
+  out.finished = loop.finished;
+  out.stalled = loop.stalled;
+  out.sim_s = loop.sim_s;
   return out;
 }
 

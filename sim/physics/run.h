@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "sim/physics/measures.h"
@@ -55,6 +56,23 @@ class ExactPositionDrive {
 // The slowest closed-loop pole of one drive's PI position hold (rotor inertia, kp and
 // the back-EMF as damping, ki and the drivetrain spring as stiffness) [1/s].
 double DriveHoldPole(const RobotConfig& robot);
+
+// What every simulated run records, whoever steps the simulator (RunTrack below,
+// compose::Run for the composed cascade).
+struct LoopResult {
+  std::vector<MeasureSample> samples;                 // one per tick
+  std::array<double, kNumWheels> motor_travel_rad{};  // published positions, motor side and sign
+  double real_distance_m = 0.0;  // net wheel-centre travel along the path (Table D.1's d_real)
+  bool finished = false;
+  bool stalled = false;  // the leading centre gained no 0.1 mm in 5 s of sample time
+  double sim_s = 0.0;
+};
+
+// The one run loop: calls `step` (advances `sim` by one tick and returns that tick's
+// sample) until the track is finished, the robot stalls or max_time_s of simulated time
+// has passed.
+LoopResult RunLoop(const Simulator& sim, double max_time_s,
+                   const std::function<MeasureSample()>& step);
 
 enum class Drive { kEqual, kExactRatio, kExactPosition };
 

@@ -14,6 +14,7 @@
 #include "planar_control/planar_lcm.h"
 #include "sim/node/announcer.h"
 #include "sim/node/sim_lcm.h"
+#include "sim/physics/run.h"
 
 namespace occ::compose {
 
@@ -144,38 +145,24 @@ RunResult Run(Composition* composition, double max_time_s, bool keep_ticks) {
   RunResult out;
   const sim::Simulator& sim = composition->simulator();
   const RobotConfig& robot = sim.robot();
-  const std::array<double, kNumWheels> start = sim.sensors().position_rad;
-  const sim::Truth start_truth = sim.truth();
-  double best_s = start_truth.s_front_m, best_time = sim.time_s();
-  const double t0 = sim.time_s();
-  while (sim.time_s() - t0 < max_time_s) {
+  sim::LoopResult loop = sim::RunLoop(sim, max_time_s, [&] {
     const TickRecord& tick = composition->Step();
     sim::MeasureSample m;
     m.time_s = tick.motor_state.utime * 1e-6;
     for (int i = 0; i < kNumWheels; ++i) m.wheel_torque_nm[i] = tick.wheel_state.torque_nm[i];
     m.s_lead_m = tick.truth.s_front_m;
     m.s_trail_m = tick.truth.s_rear_m;
-    out.samples.push_back(m);
     if (keep_ticks) out.ticks.push_back(tick);
-    if (m.s_lead_m > best_s + 1e-4) {
-      best_s = m.s_lead_m;
-      best_time = m.time_s;
-    } else if (m.time_s - best_time > 5.0) {
-      out.stalled = true;
-      break;
-    }
-    if (composition->finished()) {
-      out.finished = true;
-      break;
-    }
-  }
-  out.sim_s = sim.time_s() - t0;
+    return m;
+  });
+  out.samples = std::move(loop.samples);
+  out.finished = loop.finished;
+  out.stalled = loop.stalled;
+  out.sim_s = loop.sim_s;
   for (int i = 0; i < kNumWheels; ++i) {
-    out.motor_travel_rad[i] = robot.motor_sign[i] * (sim.sensors().position_rad[i] - start[i]);
+    out.motor_travel_rad[i] = robot.motor_sign[i] * loop.motor_travel_rad[i];
   }
-  const sim::Truth end = sim.truth();
-  out.real_distance_m =
-      0.5 * (end.s_front_m - start_truth.s_front_m) + 0.5 * (end.s_rear_m - start_truth.s_rear_m);
+  out.real_distance_m = loop.real_distance_m;
   out.slip = sim::Slip(out.motor_travel_rad, robot.gear_ratio, robot.geometry.wheel_radius_m,
                        out.real_distance_m);
   for (const sim::EdgeSpan& span : sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m)) {
