@@ -1,7 +1,7 @@
 # Physics of the robot on plate profiles (no LCM): see sim/README.md.
 occ_library(occ_sim_physics
   SOURCES body_table.cc track.cc simulator.cc measures.cc run.cc
-  DEPS occ_kinematics occ_common Eigen3::Eigen)
+  DEPS occ_drivetrain_lib occ_kinematics occ_common Eigen3::Eigen)
 target_include_directories(occ_sim_physics PUBLIC ${PROJECT_SOURCE_DIR})
 
 occ_executable(occ_bench_sim SOURCES bench_sim_main.cc DEPS occ_sim_physics CLI11::CLI11)

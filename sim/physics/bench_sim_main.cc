@@ -202,8 +202,10 @@ void PrintTotals(const occ::RobotConfig& robot, const occ::sim::Simulator& sim,
       max_slip = std::max(max_slip, std::abs(t.wheel_slip[i]));
     }
   }
-  const double slip = occ::sim::Slip(run.motor_travel_rad, robot.gear_ratio,
-                                     robot.geometry.wheel_radius_m, run.real_distance_m);
+  const occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
+  const double slip =
+      occ::sim::Slip(occ::drivetrain::MotorTravelToWheel(run.motor_travel_rad, model),
+                     robot.geometry.wheel_radius_m, run.real_distance_m);
   const occ::sim::EnergyBalance e = sim.energy();
   std::printf(
       "slip (Table D.1 method) %.4f %%, max |spring torque| %.3f N m, max |wheel slip| %.4f\n",

@@ -88,10 +88,10 @@ std::optional<double> RemovableReduction(double controlled, double uncontrolled,
   return 1.0 - (controlled - floor_nm) / removable;
 }
 
-double Slip(const std::array<double, 4>& motor_travel_rad, double gear_ratio, double wheel_radius_m,
+double Slip(const std::array<double, 4>& wheel_travel_rad, double wheel_radius_m,
             double real_distance_m) {
   double out = 0.0;
-  for (double t : motor_travel_rad) out += 0.25 * std::abs(t) / gear_ratio * wheel_radius_m;
+  for (double t : wheel_travel_rad) out += 0.25 * std::abs(t) * wheel_radius_m;
   return (out - real_distance_m) / real_distance_m;
 }
 

@@ -64,9 +64,10 @@ double Reduction(double controlled, double uncontrolled);
 std::optional<double> RemovableReduction(double controlled, double uncontrolled, double floor_nm,
                                          double min_removable_nm);
 
-// Slip by the thesis' Table D.1 method: output distance = motor angle travelled / gear
-// ratio * r, averaged over the motors, against the real wheel-centre path length.
-double Slip(const std::array<double, 4>& motor_travel_rad, double gear_ratio, double wheel_radius_m,
+// Slip by the thesis' Table D.1 method: output distance = wheel angle travelled (from the
+// motor travel, drivetrain::MotorTravelToWheel) * r, averaged over the motors, against the
+// real wheel-centre path length.
+double Slip(const std::array<double, 4>& wheel_travel_rad, double wheel_radius_m,
             double real_distance_m);
 
 }  // namespace occ::sim

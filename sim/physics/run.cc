@@ -7,14 +7,14 @@
 namespace occ::sim {
 
 double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double current_a) {
-  return robot.motor_sign[motor] * current_a * robot.motor.torque_constant_nm_a * robot.gear_ratio *
-         robot.gear_efficiency;
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
+  return drivetrain::NominalWheelTorque(robot, drivetrain::ForwardMotor(current_a, motor, model));
 }
 
 std::array<double, kNumWheels> EqualTargets(const RobotConfig& robot, double speed_m_s) {
   std::array<double, kNumWheels> t{};
-  const double motor = speed_m_s / robot.geometry.wheel_radius_m * robot.gear_ratio;
-  for (int i = 0; i < kNumWheels; ++i) t[i] = robot.motor_sign[i] * motor;
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
+  for (int i = 0; i < kNumWheels; ++i) t[i] = drivetrain::RimSpeedToMotor(speed_m_s, i, model);
   return t;
 }
 
@@ -29,9 +29,10 @@ std::array<double, kNumWheels> ExactRatioTargets(const Simulator& sim, double sp
   const double front = j.ds_front / r + j.dpitch;
   const double rear = j.ds_rear / r + j.dpitch;
   const double sigma_rate = speed_m_s / r / std::max(std::abs(front), std::abs(rear));
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
   std::array<double, kNumWheels> t{};
   for (int i = 0; i < kNumWheels; ++i) {
-    t[i] = robot.motor_sign[i] * robot.gear_ratio * sigma_rate * (IsFront(i) ? front : rear);
+    t[i] = drivetrain::WheelToMotor(sigma_rate, i, model) * (IsFront(i) ? front : rear);
   }
   return t;
 }
@@ -52,7 +53,8 @@ double DriveHoldPole(const RobotConfig& robot) {
   return disc > 0.0 ? (b - std::sqrt(disc)) / (2.0 * j) : b / (2.0 * j);
 }
 
-ExactPositionDrive::ExactPositionDrive(const Simulator& sim) {
+ExactPositionDrive::ExactPositionDrive(const Simulator& sim)
+    : model_(drivetrain::ModelFromRobot(sim.robot())) {
   const RobotConfig& robot = sim.robot();
   // A quarter of the drive's own slowest pole: the correction loop stays well inside the
   // bandwidth of the speed loop it acts through (about 76 degrees of phase margin for
@@ -62,13 +64,13 @@ ExactPositionDrive::ExactPositionDrive(const Simulator& sim) {
   sigma_prev_m_ = 0.5 * (t.s_front_m + t.s_rear_m);
   start_ = sim.body().At(sigma_prev_m_);
   for (int i = 0; i < kNumWheels; ++i) {
-    start_angle_rad_[i] = robot.motor_sign[i] * sim.sensors().position_rad[i];
+    start_angle_rad_[i] = drivetrain::ForwardMotor(sim.sensors().position_rad[i], i, model_);
   }
 }
 
 std::array<double, kNumWheels> ExactPositionDrive::Targets(const Simulator& sim, double speed_m_s) {
   const RobotConfig& robot = sim.robot();
-  const double r = robot.geometry.wheel_radius_m, n = robot.gear_ratio;
+  const double r = robot.geometry.wheel_radius_m;
   const Truth truth = sim.truth();
   // sigma = (s_front + s_rear) / 2 stays regular where one centre waits (body_table.h).
   const double sigma = 0.5 * (truth.s_front_m + truth.s_rear_m);
@@ -85,17 +87,18 @@ std::array<double, kNumWheels> ExactPositionDrive::Targets(const Simulator& sim,
   for (int i = 0; i < kNumWheels; ++i) {
     const double travel =
         IsFront(i) ? p.s_front_m - start_.s_front_m : p.s_rear_m - start_.s_rear_m;
-    const double geometry = n * (travel / r + p.pitch_rad - start_.pitch_rad);
-    deviation_rad_[i] =
-        robot.motor_sign[i] * sim.sensors().position_rad[i] - start_angle_rad_[i] - geometry;
+    const double geometry = drivetrain::GearUp(travel / r + p.pitch_rad - start_.pitch_rad, model_);
+    deviation_rad_[i] = drivetrain::ForwardMotor(sim.sensors().position_rad[i], i, model_) -
+                        start_angle_rad_[i] - geometry;
     mean += deviation_rad_[i] / kNumWheels;
   }
   std::array<double, kNumWheels> t{};
   for (int i = 0; i < kNumWheels; ++i) {
     const double own = IsFront(i) ? front : rear;
-    const double w = n * own * sigma_rate + n * lead * (commanded - sigma_rate) +
+    const double w = drivetrain::GearUp(own, model_) * sigma_rate +
+                     drivetrain::GearUp(lead, model_) * (commanded - sigma_rate) +
                      gain_1_s_ * (mean - deviation_rad_[i]);
-    t[i] = robot.motor_sign[i] * w;
+    t[i] = drivetrain::ForwardMotor(w, i, model_);
   }
   return t;
 }

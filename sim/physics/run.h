@@ -8,13 +8,15 @@
 #include <functional>
 #include <vector>
 
+#include "drivetrain/drivetrain_model.h"
 #include "sim/physics/measures.h"
 #include "sim/physics/simulator.h"
 
 namespace occ::sim {
 
 // Wheel torque as the drivetrain computes it from a motor-state current (docs/DESIGN.md §8):
-// current x k_t x gear ratio x efficiency (nominal values), positive = forward.
+// current x k_t x gear ratio x efficiency (nominal values, drivetrain::NominalWheelTorque),
+// positive = forward.
 double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double current_a);
 
 // Every motor at the rim speed `speed_m_s` (motor side, motor sign).
@@ -45,6 +47,7 @@ class ExactPositionDrive {
   double correction_gain_1_s() const { return gain_1_s_; }
 
  private:
+  drivetrain::DrivetrainModel model_;  // gear ratio and motor signs (nominal)
   double gain_1_s_ = 0.0;
   double sigma_prev_m_ = 0.0;
   bool first_ = true;

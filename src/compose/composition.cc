@@ -159,12 +159,10 @@ RunResult Run(Composition* composition, double max_time_s, bool keep_ticks) {
   out.finished = loop.finished;
   out.stalled = loop.stalled;
   out.sim_s = loop.sim_s;
-  for (int i = 0; i < kNumWheels; ++i) {
-    out.motor_travel_rad[i] = robot.motor_sign[i] * loop.motor_travel_rad[i];
-  }
+  out.wheel_travel_rad =
+      drivetrain::MotorTravelToWheel(loop.motor_travel_rad, drivetrain::ModelFromRobot(robot));
   out.real_distance_m = loop.real_distance_m;
-  out.slip = sim::Slip(out.motor_travel_rad, robot.gear_ratio, robot.geometry.wheel_radius_m,
-                       out.real_distance_m);
+  out.slip = sim::Slip(out.wheel_travel_rad, robot.geometry.wheel_radius_m, out.real_distance_m);
   for (const sim::EdgeSpan& span : sim::CornerEdges(sim.path(), robot.geometry.wheel_distance_m)) {
     EdgeResult e;
     e.feature = {span.begin_s_m, span.end_s_m};

@@ -112,7 +112,7 @@ struct EdgeResult {
 struct RunResult {
   std::vector<sim::MeasureSample> samples;  // wheel torques as the drivetrain publishes them
   std::vector<EdgeResult> edges;            // per corner edge of the simulated path
-  std::array<double, kNumWheels> motor_travel_rad{};  // forward sign, from the encoders
+  std::array<double, kNumWheels> wheel_travel_rad{};  // wheel side, from the encoders
   double real_distance_m = 0.0;                       // net wheel-centre travel (Table D.1)
   double slip = 0.0;                                  // sim::Slip
   bool finished = false;

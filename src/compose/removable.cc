@@ -3,8 +3,7 @@
 namespace occ::compose {
 
 double TorqueNoiseSigma(const RobotConfig& robot) {
-  return robot.current_noise_a * robot.motor.torque_constant_nm_a * robot.gear_ratio *
-         robot.gear_efficiency;
+  return drivetrain::NominalWheelTorque(robot, robot.current_noise_a);
 }
 
 double CommonModeMargin(const ComposeConfig& c) {
@@ -16,8 +15,7 @@ JudgeLimits LimitsOf(const ComposeConfig& c) {
   JudgeLimits out;
   out.noise_nm = 4.0 * TorqueNoiseSigma(r);
   out.margin_nm = CommonModeMargin(c);
-  out.current_limit_nm = r.controller.current_limit_a * r.motor.torque_constant_nm_a *
-                         r.gear_ratio * r.gear_efficiency;
+  out.current_limit_nm = drivetrain::NominalWheelTorque(r, r.controller.current_limit_a);
   return out;
 }
 
@@ -66,7 +64,8 @@ ReferenceRun RunReference(const ComposeConfig& c, sim::Drive drive, double max_t
   for (const auto& span : sim::CornerEdges(sim.path(), c.sim_robot.geometry.wheel_distance_m)) {
     out.edges.push_back(sim::MeasureEdge(r.samples, {span.begin_s_m, span.end_s_m}));
   }
-  out.slip = sim::Slip(r.motor_travel_rad, c.sim_robot.gear_ratio,
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(c.sim_robot);
+  out.slip = sim::Slip(drivetrain::MotorTravelToWheel(r.motor_travel_rad, model),
                        c.sim_robot.geometry.wheel_radius_m, r.real_distance_m);
   out.finished = r.finished;
   out.stalled = r.stalled;

@@ -94,8 +94,8 @@ WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model) {
                         std::isfinite(m.current_a[i]);
     w.valid[i] = finite && motor_status::Usable(m.status[i]);
     if (!w.valid[i]) continue;
-    w.angle_rad[i] = motor.sign * m.position_rad[i] / model.gear_ratio;
-    w.speed_m_s[i] = motor.sign * m.velocity_rad_s[i] / model.gear_ratio * model.wheel_radius_m;
+    w.angle_rad[i] = MotorTravelToWheel(m.position_rad[i], i, model);
+    w.speed_m_s[i] = MotorToRimSpeed(m.velocity_rad_s[i], i, model);
     w.torque_nm[i] = motor.sign * m.current_a[i] * motor.torque_gain_nm_a;
   }
   return w;
@@ -103,6 +103,37 @@ WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model) {
 
 double RimSpeedToMotor(double speed_m_s, int wheel, const DrivetrainModel& model) {
   return model.motors[wheel].sign * speed_m_s / model.wheel_radius_m * model.gear_ratio;
+}
+
+double MotorToRimSpeed(double velocity_rad_s, int wheel, const DrivetrainModel& model) {
+  return model.motors[wheel].sign * velocity_rad_s / model.gear_ratio * model.wheel_radius_m;
+}
+
+double MotorTravelToWheel(double travel_rad, int wheel, const DrivetrainModel& model) {
+  return model.motors[wheel].sign * travel_rad / model.gear_ratio;
+}
+
+std::array<double, kNumWheels> MotorTravelToWheel(const std::array<double, kNumWheels>& travel_rad,
+                                                  const DrivetrainModel& model) {
+  std::array<double, kNumWheels> out{};
+  for (int i = 0; i < kNumWheels; ++i) out[i] = MotorTravelToWheel(travel_rad[i], i, model);
+  return out;
+}
+
+double WheelToMotor(double wheel_rad, int wheel, const DrivetrainModel& model) {
+  return model.motors[wheel].sign * model.gear_ratio * wheel_rad;
+}
+
+double ForwardMotor(double motor_value, int wheel, const DrivetrainModel& model) {
+  return model.motors[wheel].sign * motor_value;
+}
+
+double GearUp(double wheel_rad, const DrivetrainModel& model) {
+  return model.gear_ratio * wheel_rad;
+}
+
+double NominalWheelTorque(const RobotConfig& robot, double current_a) {
+  return current_a * robot.motor.torque_constant_nm_a * robot.gear_ratio * robot.gear_efficiency;
 }
 
 }  // namespace occ::drivetrain

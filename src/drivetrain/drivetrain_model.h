@@ -7,6 +7,7 @@
 //   wheel torque [N m] = sign * motor current * torque_gain,
 //                        torque_gain = k_t * gear * efficiency (docs/DESIGN.md §8)
 //   motor target [rad/s] = sign * rim speed / r * gear
+//   motor side, forward sign = sign * motor side = gear * wheel side
 #pragma once
 
 #include <array>
@@ -61,5 +62,27 @@ WheelState MotorToWheel(const MotorState& m, const DrivetrainModel& model);
 
 // Motor shaft target for a wheel rim speed.
 double RimSpeedToMotor(double speed_m_s, int wheel, const DrivetrainModel& model);
+
+// Rim speed for a motor velocity (motor sign): sign * velocity / gear * r.
+double MotorToRimSpeed(double velocity_rad_s, int wheel, const DrivetrainModel& model);
+
+// Wheel angle travelled for a motor travel (motor sign): sign * travel / gear.
+double MotorTravelToWheel(double travel_rad, int wheel, const DrivetrainModel& model);
+std::array<double, kNumWheels> MotorTravelToWheel(const std::array<double, kNumWheels>& travel_rad,
+                                                  const DrivetrainModel& model);
+
+// Motor angle or rate (motor sign) for a wheel angle or rate: sign * gear * wheel.
+double WheelToMotor(double wheel_rad, int wheel, const DrivetrainModel& model);
+
+// Motor side in the forward sign from the motor sign and back: sign * value.
+double ForwardMotor(double motor_value, int wheel, const DrivetrainModel& model);
+
+// Motor angle or rate in the forward sign for a wheel angle or rate: gear * wheel.
+double GearUp(double wheel_rad, const DrivetrainModel& model);
+
+// Wheel torque [N m] of a current with the nominal constants of config/robot.yaml,
+// current * k_t * gear * efficiency in that order (the simulator's reading of its currents
+// and the torque of a current limit or noise level).
+double NominalWheelTorque(const RobotConfig& robot, double current_a);
 
 }  // namespace occ::drivetrain

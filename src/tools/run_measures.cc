@@ -8,6 +8,7 @@
 
 #include "common/lcm_log.h"
 #include "common/node.h"
+#include "drivetrain/drivetrain_model.h"
 #include "kinematics/profile.h"
 #include "occ/feedback_status_t.hpp"
 #include "occ/feedforward_status_t.hpp"
@@ -94,7 +95,7 @@ struct TickSeries {
 TickSeries SeriesOf(const std::map<int64_t, Tick>& ticks, const RobotConfig& robot,
                     RunReport* report) {
   TickSeries out;
-  const double r = robot.geometry.wheel_radius_m;
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
   for (const auto& [seq, t] : ticks) {
     if (!t.has_wheel || !t.has_truth) continue;
     sim::MeasureSample s;
@@ -107,8 +108,7 @@ TickSeries SeriesOf(const std::map<int64_t, Tick>& ticks, const RobotConfig& rob
     for (int m = 0; m < 4; ++m) {
       sp[m] = t.truth.spring_torque_nm[m];
       ms[m] = t.wheel.speed_m_s[m];
-      cs[m] =
-          t.has_cmd ? robot.motor_sign[m] * t.cmd.velocity_rad_s[m] / robot.gear_ratio * r : NAN;
+      cs[m] = t.has_cmd ? drivetrain::MotorToRimSpeed(t.cmd.velocity_rad_s[m], m, model) : NAN;
     }
     out.spring.push_back(sp);
     out.cmd_speed.push_back(cs);
@@ -131,11 +131,11 @@ void DistanceAndSlip(const std::map<int64_t, Tick>& ticks,
                               (last_truth.s_rear_m - first_truth.s_rear_m));
   std::array<double, 4> travel{};
   for (int m = 0; m < 4; ++m) {
-    travel[m] =
-        robot.motor_sign[m] * (states.back().position_rad[m] - states.front().position_rad[m]);
+    travel[m] = states.back().position_rad[m] - states.front().position_rad[m];
   }
-  report->slip =
-      sim::Slip(travel, robot.gear_ratio, robot.geometry.wheel_radius_m, report->distance_m);
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
+  report->slip = sim::Slip(drivetrain::MotorTravelToWheel(travel, model),
+                           robot.geometry.wheel_radius_m, report->distance_m);
 }
 
 // Ground truth beside the measure: the same window and baseline on the spring torques.

@@ -348,8 +348,9 @@ TEST(Validation, EnabledDrivesReportUsableStatusEvenAtTheCurrentLimit) {
 TEST(Validation, SlipOnTheUncontrolledReferenceTrackIsBelowHalfAPercent) {
   const RobotConfig robot = ShippedRobot();
   const TrackRun& r = Cached("reference", Drive::kEqual);
-  const double slip = Slip(r.run.motor_travel_rad, robot.gear_ratio, robot.geometry.wheel_radius_m,
-                           r.run.real_distance_m);
+  const double slip = Slip(
+      drivetrain::MotorTravelToWheel(r.run.motor_travel_rad, drivetrain::ModelFromRobot(robot)),
+      robot.geometry.wheel_radius_m, r.run.real_distance_m);
   std::printf("[uncontrolled] reference slip %.3f %% over %.1f mm\n", 100 * slip,
               1e3 * r.run.real_distance_m);
   EXPECT_LT(std::abs(slip), 0.005);
