@@ -334,9 +334,9 @@ TEST(Measures, EdgePeakAndFightFromSyntheticSamples) {
 }
 
 TEST(Measures, SlipByTheTableD1Method) {
-  // Table D.1, uncontrolled run 1: 1098 motor revolutions, 782 mm real distance.
-  const double rev = 1098 * 2 * kPi;
-  const double slip = Slip({rev, -rev, -rev, rev}, 264.0, 0.030, 0.782);
+  // Table D.1, uncontrolled run 1: 1098 motor revolutions at gear 264, 782 mm real distance.
+  const double wheel = 1098 * 2 * kPi / 264;
+  const double slip = Slip({wheel, wheel, wheel, wheel}, 0.030, 0.782);
   EXPECT_NEAR(slip, (1098.0 / 264 * 2 * kPi * 30 - 782) / 782, 1e-12);
 }
 
