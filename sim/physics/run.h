@@ -5,15 +5,18 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
+#include "drivetrain/drivetrain_model.h"
 #include "sim/physics/measures.h"
 #include "sim/physics/simulator.h"
 
 namespace occ::sim {
 
 // Wheel torque as the drivetrain computes it from a motor-state current (docs/DESIGN.md §8):
-// current x k_t x gear ratio x efficiency (nominal values), positive = forward.
+// current x k_t x gear ratio x efficiency (nominal values, drivetrain::NominalWheelTorque),
+// positive = forward.
 double WheelTorqueFromCurrent(const RobotConfig& robot, int motor, double current_a);
 
 // Every motor at the rim speed `speed_m_s` (motor side, motor sign).
@@ -44,6 +47,7 @@ class ExactPositionDrive {
   double correction_gain_1_s() const { return gain_1_s_; }
 
  private:
+  drivetrain::DrivetrainModel model_;  // gear ratio and motor signs (nominal)
   double gain_1_s_ = 0.0;
   double sigma_prev_m_ = 0.0;
   bool first_ = true;
@@ -55,6 +59,23 @@ class ExactPositionDrive {
 // The slowest closed-loop pole of one drive's PI position hold (rotor inertia, kp and
 // the back-EMF as damping, ki and the drivetrain spring as stiffness) [1/s].
 double DriveHoldPole(const RobotConfig& robot);
+
+// What every simulated run records, whoever steps the simulator (RunTrack below,
+// compose::Run for the composed cascade).
+struct LoopResult {
+  std::vector<MeasureSample> samples;                 // one per tick
+  std::array<double, kNumWheels> motor_travel_rad{};  // published positions, motor side and sign
+  double real_distance_m = 0.0;  // net wheel-centre travel along the path (Table D.1's d_real)
+  bool finished = false;
+  bool stalled = false;  // the leading centre gained no 0.1 mm in 5 s of sample time
+  double sim_s = 0.0;
+};
+
+// The one run loop: calls `step` (advances `sim` by one tick and returns that tick's
+// sample) until the track is finished, the robot stalls or max_time_s of simulated time
+// has passed.
+LoopResult RunLoop(const Simulator& sim, double max_time_s,
+                   const std::function<MeasureSample()>& step);
 
 enum class Drive { kEqual, kExactRatio, kExactPosition };
 
