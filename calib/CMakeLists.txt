@@ -2,7 +2,7 @@
 find_package(Ceres REQUIRED)
 occ_library(occ_calib
   SOURCES run_data.cc solver_util.cc motor_fit.cc feedback_fit.cc calibration_file.cc
-  DEPS occ_common occ_lcmtypes occ_feedforward_lib Ceres::ceres)
+  DEPS occ_common occ_lcmtypes occ_feedforward_lib occ_drivetrain_lib Ceres::ceres)
 target_include_directories(occ_calib PUBLIC ${PROJECT_SOURCE_DIR})
 occ_executable(occ_calibrate SOURCES main.cc DEPS occ_calib occ_feedback_lib CLI11::CLI11)
 occ_executable(occ_bench_calibrate SOURCES bench_calibrate_main.cc

@@ -13,6 +13,7 @@
 #include "calib/run_data.h"
 #include "common/lcm_log.h"
 #include "common/node.h"
+#include "drivetrain/drivetrain_model.h"
 #include "planar_control/planar_controller.h"
 #include "sim/node/sim_lcm.h"
 #include "sim/physics/simulator.h"
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
   const int64_t ticks = static_cast<int64_t>(minutes * 60.0 * rate_hz);
   {
     occ::LogWriter log(log_file);
-    const double r = robot.geometry.wheel_radius_m, max_step = accel * options.tick_s;
+    const occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
+    const double max_step = accel * options.tick_s;
     double speed = 0.0;  // the mission's speed through planar control's acceleration limit
     for (int64_t k = 0; k < ticks; ++k) {
       const double t = std::fmod(k * options.tick_s, mission.duration_s());
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
       speed += std::clamp(target - speed, -max_step, max_step);
       std::array<double, occ::kNumWheels> cmd{};
       for (int i = 0; i < occ::kNumWheels; ++i) {
-        cmd[i] = robot.motor_sign[i] * speed / r * robot.gear_ratio;
+        cmd[i] = occ::drivetrain::RimSpeedToMotor(speed, i, model);
       }
       const occ::motor_state_t m = occ::sim::ToLcm(sim.Step(cmd));
       log.Write(occ::channel::kMotorState, m.utime, m);

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "calib/solver_util.h"
+#include "drivetrain/drivetrain_model.h"
 #include "feedforward/feedforward_controller.h"
 #include "feedforward/feedforward_lcm.h"
 
@@ -158,6 +159,7 @@ void Extract(const RunData& run, const RobotConfig& robot, double filter_hz, siz
   if (run.obstacles.empty() || run.wheel.size() < 2 || run.cmd.empty()) return;
   std::map<int64_t, const occ::motor_cmd_t*> cmd_by_seq;
   for (const occ::motor_cmd_t& c : run.cmd) cmd_by_seq[c.seq] = &c;
+  const drivetrain::DrivetrainModel model = drivetrain::ModelFromRobot(robot);
   RunState st;
   for (auto& t : st.table) t = std::make_unique<ff::FeedforwardController>(TableConfig(robot));
   const size_t group_base = *groups;
@@ -169,8 +171,8 @@ void Extract(const RunData& run, const RobotConfig& robot, double filter_hz, siz
     const auto it = cmd_by_seq.find(w.seq);
     if (it != cmd_by_seq.end()) {
       for (int i = 0; i < kNumWheels; ++i) {
-        st.wheel_cmd[i] = it->second->enable ? robot.motor_sign[i] * it->second->velocity_rad_s[i] /
-                                                   robot.gear_ratio
+        st.wheel_cmd[i] = it->second->enable ? drivetrain::MotorTravelToWheel(
+                                                   it->second->velocity_rad_s[i], i, model)
                                              : 0.0;
       }
     }

@@ -22,6 +22,7 @@
 #include "common/motor_status.h"
 #include "common/node.h"
 #include "common/robot_config.h"
+#include "drivetrain/drivetrain_model.h"
 #include "occ/motor_cmd_t.hpp"
 #include "occ/motor_state_t.hpp"
 #include "occ/wheel_speeds_t.hpp"
@@ -369,11 +370,11 @@ int RunCascade(const CascadeOptions& o) {
                  o.mission.c_str());
     return 100;
   }
-  // Motor side = motor_sign * rim speed / r * gear (positive rim speed = forward).
+  // Motor side of a rim speed (positive = forward), as the drivetrain converts it.
+  const occ::drivetrain::DrivetrainModel model = occ::drivetrain::ModelFromRobot(robot);
   auto motor = [&](double v_m_s) {
     Speeds s;
-    for (int i = 0; i < 4; ++i)
-      s[i] = robot.motor_sign[i] * v_m_s / robot.geometry.wheel_radius_m * robot.gear_ratio;
+    for (int i = 0; i < 4; ++i) s[i] = occ::drivetrain::RimSpeedToMotor(v_m_s, i, model);
     return s;
   };
   // The bound on following, from the emulator's first-order plant (tau = 5 ms): a command
