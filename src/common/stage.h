@@ -19,7 +19,9 @@ class App;
 
 namespace occ {
 
-// A stage's node: its health, and the wall-clock deadline of a tick it waits on.
+// A stage's node: its health, and the wall-clock deadline of a tick it waits on. A node
+// subscribes in its constructor, on an LCM that must outlive it, each subscription with
+// a queue of `queue_capacity` messages (kControlQueue; deeper in a replay).
 class StageNode {
  public:
   StageNode() = default;

@@ -9,7 +9,6 @@
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
-#include "common/node.h"
 #include "common/stage.h"
 #include "common/tick_join.h"
 #include "feedback/feedback_controller.h"
@@ -20,8 +19,6 @@ namespace occ::feedback {
 
 class FeedbackNode : public StageNode {
  public:
-  // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
-  // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedbackNode(lcm::LCM& lcm, const Config& config, std::string input_channel,
                std::string output_channel, int queue_capacity = kControlQueue);
 

@@ -10,10 +10,8 @@
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
-#include <optional>
 #include <string>
 
-#include "common/node.h"
 #include "common/stage.h"
 #include "common/tick_join.h"
 #include "feedforward/feedforward_controller.h"
@@ -25,8 +23,6 @@ namespace occ::ff {
 
 class FeedforwardNode : public StageNode {
  public:
-  // Subscribes on `lcm`; `lcm` must outlive the node. `queue_capacity`: of each
-  // subscription (common/node.h kControlQueue; deeper in a replay).
   FeedforwardNode(lcm::LCM& lcm, const FeedforwardConfig& config, std::string input_channel,
                   std::string output_channel, int queue_capacity = kControlQueue);
 

@@ -15,7 +15,6 @@
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
-#include "common/node.h"
 #include "common/stage.h"
 #include "common/tick_join.h"
 #include "occ/teleop_t.hpp"
