@@ -62,6 +62,7 @@ def write_graph(path, nodes, log, speed, logplayer):
     lines += ["  - name: logplayer",
               f"    command: {logplayer} --speed={speed} --regexp={regexp} {log}",
               "    wait_ready: false",
+              "    check: false",  # a third-party binary: no --check
               # Recorded motor states must never reach a real robot: isolate like a simulator.
               "    simulator: true",
               "    ends_graph: true"]

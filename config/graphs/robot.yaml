@@ -6,7 +6,7 @@ lcm_url: udpm://239.255.76.67:7667?ttl=1
 record: true
 nodes:
   - name: motor_bridge
-    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml
+    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml
     host: robot
     restart: always
     stop_timeout_s: 2

@@ -11,6 +11,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "sim/node/sim_node.h"
 
 int main(int argc, char** argv) {
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 600000));
   app.add_option("--substep-s", substep_s, "maximum integration substep")
       ->check(CLI::Range(1e-6, 0.01));
+  bool check = false;
+  occ::AddCheckFlag(app, &check);
   CLI11_PARSE(app, argc, argv);
   try {
     const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
@@ -50,6 +53,10 @@ int main(int argc, char** argv) {
     so.max_substep_s = substep_s;
     so.seed = seed;
     occ::sim::Simulator sim(robot, track, so);
+    if (check) {
+      occ::ReportCheckPassed("occ_sim");
+      return 0;
+    }
     lcm::LCM lcm(occ::ResolveLcmUrl(lcm_url));
     if (!lcm.good()) {
       spdlog::error("occ_sim: cannot open LCM at {}", occ::ResolveLcmUrl(lcm_url));

@@ -1,6 +1,7 @@
 #include "common/node_flags.h"
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
 namespace occ {
 
@@ -24,6 +25,15 @@ void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& 
 void AddConfigFlag(CLI::App& app, const std::string& prefix, std::string* file,
                    const std::string& what) {
   app.add_option("--" + prefix + "config", *file, what)->capture_default_str();
+}
+
+void AddCheckFlag(CLI::App& app, bool* check) {
+  app.add_flag("--check", *check,
+               "parse the flags, load and check the files they name, exit 0 without starting");
+}
+
+void ReportCheckPassed(const std::string& node) {
+  std::printf("%s: check passed (flags parsed, files loaded)\n", node.c_str());
 }
 
 }  // namespace occ

@@ -19,6 +19,12 @@ void AddLcmQueueFlag(CLI::App& app, int* capacity);
 void AddSyncWaitFlag(CLI::App& app, const std::string& flag, const std::string& config_key,
                      double* value);
 
+// --check: parse the flags, load and check every file they name, then exit 0 without
+// opening LCM or any device (occ_launch --check runs every node of a graph so).
+void AddCheckFlag(CLI::App& app, bool* check);
+// What a node prints when --check passed.
+void ReportCheckPassed(const std::string& node);
+
 // --<prefix>config FILE: a stage's config file; `what` names it in --help.
 void AddConfigFlag(CLI::App& app, const std::string& prefix, std::string* file,
                    const std::string& what);

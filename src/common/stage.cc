@@ -60,9 +60,11 @@ int RunStageMain(Stage& stage, const std::string& about, int argc, char** argv) 
   CLI::App app{about};
   std::string lcm_url, robot_file = "config/robot.yaml";
   int queue = kControlQueue;
+  bool check = false;
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
   app.add_option("--robot", robot_file, "robot config")->capture_default_str();
   AddLcmQueueFlag(app, &queue);
+  AddCheckFlag(app, &check);
   stage.AddFlags(app, "");
   CLI11_PARSE(app, argc, argv);
   const std::string name = stage.name();
@@ -71,6 +73,10 @@ int RunStageMain(Stage& stage, const std::string& about, int argc, char** argv) 
   } catch (const std::exception& e) {  // ConfigError, ProfileError: start-up only
     spdlog::error("{}: {}", name, e.what());
     return 2;
+  }
+  if (check) {
+    ReportCheckPassed(name);
+    return 0;
   }
   lcm::LCM lcm(ResolveLcmUrl(lcm_url));
   if (!lcm.good()) {

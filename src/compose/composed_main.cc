@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   std::string lcm_url, name = "composed", robot_file = "config/robot.yaml";
   std::vector<std::string> chosen;
   int queue = occ::kControlQueue;
+  bool check = false;
   std::vector<Hosted> all;  // in cascade order
   all.push_back({occ::planar::MakePlanarStage(), "planar-"});
   all.push_back({occ::ff::MakeFeedforwardStage(), "ff-"});
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"planar_control", "feedforward", "feedback", "drivetrain"}));
   app.add_option("--robot", robot_file, "robot config")->capture_default_str();
   occ::AddLcmQueueFlag(app, &queue);
+  occ::AddCheckFlag(app, &check);
   for (const Hosted& h : all) h.stage->AddFlags(*app.add_option_group(h.stage->name()), h.prefix);
   CLI11_PARSE(app, argc, argv);
 
@@ -62,6 +64,10 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     spdlog::error("composed: {}", e.what());
     return 2;
+  }
+  if (check) {
+    occ::ReportCheckPassed(name);
+    return 0;
   }
   lcm::LCM lcm(occ::ResolveLcmUrl(lcm_url));
   if (!lcm.good()) {

@@ -47,6 +47,7 @@ NodeSpec ReadNode(const ConfigReader& c) {
   n.simulator = c.GetBool("simulator", false);
   n.ends_graph = c.GetBool("ends_graph", false);
   n.enabled = c.GetBool("enabled", true);
+  n.check = c.GetBool("check", true);
   c.Finish();
   return n;
 }

@@ -22,6 +22,7 @@ struct NodeSpec {
   bool simulator = false;         // a simulator: the graph must run isolated
   bool ends_graph = false;        // the graph stops when this node exits cleanly
   bool enabled = true;            // false: listed but not started (e.g. through a variable)
+  bool check = true;              // false: a binary without --check (occ_launch --check)
 };
 
 struct Graph {

@@ -16,6 +16,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "launcher/check.h"
 #include "launcher/graph.h"
 #include "launcher/isolation.h"
 #include "launcher/supervisor.h"
@@ -36,7 +37,7 @@ std::string SelfDir() { return fs::canonical("/proc/self/exe").parent_path().str
 
 struct Flags {
   std::string graph_file, host, run_dir, lcm_url, emit_dir;
-  bool allow_shared = false, no_isolation = false, no_record = false;
+  bool allow_shared = false, no_isolation = false, no_record = false, check = false;
   double status_s = isatty(STDOUT_FILENO) ? 1.0 : 0.0;
   std::vector<std::string> sets;
 };
@@ -57,6 +58,9 @@ void AddFlags(CLI::App& app, Flags* f) {
   app.add_flag("--allow-shared-network", f->allow_shared,
                "let a simulator graph run on a shared network (can reach real robots!)");
   app.add_option("--set", f->sets, "override a graph variable: NAME=VALUE (repeatable)");
+  app.add_flag("--check", f->check,
+               "check the graph without starting it: every node parses its flags and loads "
+               "its files (<node> --check); exit 2 naming each node that fails");
   app.add_option("--emit-systemd", f->emit_dir,
                  "write systemd units for --host's nodes to DIR and exit");
 }
@@ -122,6 +126,16 @@ bool IsolatedEnough(const occ::launch::Graph& graph, const Flags& flags, int arg
   return true;
 }
 
+// Every node's --check (check.h); prints a line per node.
+bool Check(const occ::launch::Graph& graph, const Flags& flags, const std::string& repo_dir,
+           const std::string& bin_dir) {
+  occ::launch::CheckOptions o;
+  o.host = flags.host;
+  o.repo_dir = repo_dir;
+  o.bin_dir = bin_dir;
+  return occ::launch::ReportChecks(occ::launch::CheckGraph(graph, o), graph.name);
+}
+
 int Supervise(const occ::launch::Graph& graph, const Flags& flags, const std::string& repo_dir,
               const std::string& bin_dir) {
   const std::string run_dir =
@@ -156,6 +170,12 @@ int main(int argc, char** argv) {
   const std::string bin_dir = SelfDir();
   const std::string repo_dir = fs::current_path().string();
   if (!flags.emit_dir.empty()) return EmitSystemd(*graph, flags, repo_dir, bin_dir);
+  if (flags.check) return Check(*graph, flags, repo_dir, bin_dir) ? 0 : 2;
   if (!IsolatedEnough(*graph, flags, argc, argv, bin_dir)) return 2;
+  if (!Check(*graph, flags, repo_dir, bin_dir)) {
+    std::fprintf(stderr, "occ_launch: graph %s fails its check: not started\n",
+                 graph->name.c_str());
+    return 2;
+  }
   return Supervise(*graph, flags, repo_dir, bin_dir);
 }

@@ -18,6 +18,7 @@
 #include "canopen/can_socket.h"
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "motor_bridge/motor_bridge.h"
 #include "motor_bridge/motor_bridge_config.h"
 #include "motor_bridge/motor_bridge_lcm.h"
@@ -33,6 +34,7 @@ struct Flags {
   bool allow_overload = false;
   bool bus_load_only = false;
   bool lock_memory = false;
+  bool check = false;
   std::string lcm_url;
 };
 
@@ -177,6 +179,7 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
   app.add_flag("--lock-memory", flags.lock_memory,
                "mlockall: no page faults in the loop (real-time use; not under ASan)");
+  occ::AddCheckFlag(app, &flags.check);
   CLI11_PARSE(app, argc, argv);
   try {
     MotorBridgeConfig config = LoadMotorBridgeConfig(flags.config);
@@ -200,6 +203,10 @@ int main(int argc, char** argv) {
     if (over)
       spdlog::warn("worst-case bus load {:.1f} % exceeds the limit: overridden",
                    load.worst_percent);
+    if (flags.check) {
+      occ::ReportCheckPassed("motor_bridge");
+      return 0;
+    }
     if (flags.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       spdlog::warn("mlockall failed: running with pageable memory");
     }

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/node_flags.h"
 #include "teleop/raw_terminal.h"
 #include "teleop/teleop_node.h"
 
@@ -22,6 +23,7 @@ struct Flags {
   std::string mission;
   std::string clock = "ticks";
   std::string device;
+  bool check = false;
 };
 
 int64_t PeriodUs(const occ::teleop::TeleopConfig& config) {
@@ -90,6 +92,11 @@ int Run(const Flags& flags) {
   if (flags.source == "mission" && flags.mission.empty()) {
     throw occ::ConfigError("--source mission needs --mission FILE");
   }
+  if (flags.check) {
+    if (flags.source == "mission") occ::teleop::LoadMission(flags.mission);
+    occ::ReportCheckPassed("teleop");
+    return 0;
+  }
   lcm::LCM lcm(occ::ResolveLcmUrl(flags.lcm_url));
   if (!lcm.good()) {
     spdlog::error("teleop: cannot open LCM at {}", occ::ResolveLcmUrl(flags.lcm_url));
@@ -116,6 +123,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ticks", "wall"}))
       ->capture_default_str();
   app.add_option("--device", flags.device, "gamepad evdev node (default: from the config)");
+  occ::AddCheckFlag(app, &flags.check);
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(flags);

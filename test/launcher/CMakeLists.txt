@@ -25,3 +25,10 @@ add_test(NAME two_hosts_on_a_veth_lan_equal_one_host
 set_tests_properties(two_hosts_on_a_veth_lan_equal_one_host
                      PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# occ_launch --check on every shipped graph, and on broken copies of the robot's graph.
+add_test(NAME launcher_checks_every_graph
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/graph_check_test.sh $<TARGET_FILE:occ_launch>
+                 ${PROJECT_SOURCE_DIR}/config/graphs)
+set_tests_properties(launcher_checks_every_graph PROPERTIES LABELS integration TIMEOUT 120
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "common/node.h"
+#include "common/node_flags.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Launcher test node"};
@@ -23,7 +24,13 @@ int main(int argc, char** argv) {
   app.add_option("--crash-once-file", crash_once_file,
                  "crash (after --crash-after-s) only if this file does not exist yet; create it");
   app.add_flag("--ignore-term", ignore_term, "ignore SIGTERM (launcher must SIGKILL)");
+  bool check = false;
+  occ::AddCheckFlag(app, &check);
   CLI11_PARSE(app, argc, argv);
+  if (check) {
+    occ::ReportCheckPassed(name);
+    return 0;
+  }
   if (!crash_once_file.empty()) {
     if (std::ifstream(crash_once_file).good()) {
       crash_after_s = -1.0;  // second life: run steadily
