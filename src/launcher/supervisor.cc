@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,8 +26,13 @@ pid_t ForkExec(const std::vector<std::string>& argv, const std::string& log_path
                const std::string& lcm_url) {
   const int log_fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log_fd < 0) return -1;
+  const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
+    // Children never outlive the launcher, even one killed with SIGKILL: the kernel kills
+    // the child when the launcher dies (and one that died before this line is seen here).
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != launcher) _exit(127);
     setpgid(0, 0);
     dup2(log_fd, STDOUT_FILENO);
     dup2(log_fd, STDERR_FILENO);

@@ -43,6 +43,23 @@ rc=$?
 check "SIGKILL after stop timeout" "grep -q 'stubborn: no exit .* sending SIGKILL' $tmp/sigkill.out"
 check "a SIGKILLed node makes the exit code non-zero (got $rc)" "[ $rc -ne 0 ]"
 
+# 5. Children never outlive the launcher, even one killed with SIGKILL (PR_SET_PDEATHSIG):
+#    the nodes and the recorders are gone within 1 s.
+"$launch" "$graphs/orphans.yaml" --run-dir "$tmp/orphans" --status-interval-s 0 \
+  > "$tmp/orphans.out" 2>&1 &
+launcher=$!
+for _ in $(seq 100); do grep -q "orphan_b: ready" "$tmp/orphans.out" && break; sleep 0.05; done
+check "orphans graph started" "grep -q 'orphan_b: ready' $tmp/orphans.out"
+kids=$(pgrep -P $launcher | tr '\n' ' ')
+check "the launcher has children before the kill ($kids)" "[ -n '$kids' ]"
+kill -9 $launcher
+wait $launcher 2>/dev/null
+sleep 1
+# Alive = exists and not a zombie (a dead child waits for its new parent to reap it).
+alive() { [ -r "/proc/$1/stat" ] && ! awk '{exit $3 != "Z"}' "/proc/$1/stat"; }
+left=$(for k in $kids; do alive "$k" && echo "$k"; done | tr '\n' ' ')
+check "no child outlives a SIGKILLed launcher (left: '$left')" "[ -z '$left' ]"
+
 if [ $fail -ne 0 ]; then
   for f in "$tmp"/*.out; do echo "== $f"; cat "$f"; done
 fi
