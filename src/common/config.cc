@@ -46,6 +46,10 @@ ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string
     throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                       ": " + e.msg);
   }
+  return FromNode(root, origin);
+}
+
+ConfigReader ConfigReader::FromNode(const YAML::Node& root, const std::string& origin) {
   if (!root.IsMap()) throw ConfigError(origin + ": top level must be a mapping of keys");
   return ConfigReader(std::make_shared<const std::string>(origin), "", root);
 }

@@ -40,6 +40,8 @@ class ConfigReader {
   static ConfigReader FromFile(const std::string& path);
   // For tests and embedded defaults: `origin` stands in for the file name.
   static ConfigReader FromString(const std::string& yaml, const std::string& origin);
+  // An already parsed document (a mapping).
+  static ConfigReader FromNode(const YAML::Node& root, const std::string& origin);
 
   bool Has(const std::string& key) const;
   double GetDouble(const std::string& key, Range range = {}) const;

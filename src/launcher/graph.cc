@@ -1,5 +1,7 @@
 #include "launcher/graph.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -16,8 +18,33 @@ Restart ParseRestart(const ConfigReader& c) {
   return Restart::kNever;
 }
 
-std::vector<std::string> ReadCommand(const ConfigReader& c) {
-  // A command is a YAML list of strings; a plain string is split on spaces.
+// Replaces every ${NAME} of `vars` in one string value; ${RUN_DIR}, ${REPO} and ${BUILD}
+// are left for Expand() at spawn time. Throws naming an undeclared variable.
+std::string Substitute(const std::string& value, const Vars& vars, const std::string& origin) {
+  static const std::set<std::string> kSpawnTime = {"RUN_DIR", "REPO", "BUILD"};
+  std::string out;
+  size_t i = 0;
+  while (i < value.size()) {
+    const size_t at = value.find("${", i);
+    const size_t end = at == std::string::npos ? at : value.find('}', at);
+    if (end == std::string::npos) break;
+    const std::string name = value.substr(at + 2, end - at - 2);
+    out += value.substr(i, at - i);
+    if (kSpawnTime.count(name)) {
+      out += value.substr(at, end - at + 1);
+    } else if (vars.count(name)) {
+      out += vars.at(name);
+    } else {
+      throw ConfigError(origin + ": ${" + name + "}: not a declared variable (see vars:)");
+    }
+    i = end + 1;
+  }
+  return out + value.substr(i);
+}
+
+// A command string split on spaces, then each word's variables substituted: a variable's
+// value is always one argument, whatever it holds.
+std::vector<std::string> ReadCommand(const ConfigReader& c, const Vars& vars) {
   std::vector<std::string> argv;
   const std::string joined = c.GetString("command");
   size_t i = 0;
@@ -25,20 +52,20 @@ std::vector<std::string> ReadCommand(const ConfigReader& c) {
     while (i < joined.size() && joined[i] == ' ') ++i;
     size_t j = i;
     while (j < joined.size() && joined[j] != ' ') ++j;
-    if (j > i) argv.push_back(joined.substr(i, j - i));
+    if (j > i) argv.push_back(Substitute(joined.substr(i, j - i), vars, c.file()));
     i = j;
   }
   if (argv.empty()) c.Fail("command", "is empty");
   return argv;
 }
 
-NodeSpec ReadNode(const ConfigReader& c) {
+NodeSpec ReadNode(const ConfigReader& c, const Vars& vars) {
   NodeSpec n;
   n.name = c.GetString("name");
   if (n.name.empty() || n.name.find_first_of(" /") != std::string::npos) {
     c.Fail("name", "value '" + n.name + "' must be non-empty without spaces or '/'");
   }
-  n.command = ReadCommand(c);
+  n.command = ReadCommand(c, vars);
   n.host = c.GetString("host", "local");
   n.restart = ParseRestart(c);
   n.ready_timeout_s = c.GetDouble("ready_timeout_s", 10.0, Range::Closed(0.1, 600.0));
@@ -52,22 +79,57 @@ NodeSpec ReadNode(const ConfigReader& c) {
   return n;
 }
 
-Graph ReadGraph(const ConfigReader& c) {
+Graph ReadGraph(const ConfigReader& c, const Vars& vars) {
   Graph g;
   g.file = c.file();
   g.name = c.GetString("name");
   g.lcm_url = c.GetString("lcm_url", g.lcm_url);
   g.record = c.GetBool("record", true);
-  c.Ignore("vars");  // substituted before parsing
+  c.Ignore("vars");  // read by DeclaredVars()
   std::set<std::string> names;
   for (const ConfigReader& node : c.Children("nodes")) {
-    NodeSpec n = ReadNode(node);
+    NodeSpec n = ReadNode(node, vars);
     if (!names.insert(n.name).second) node.Fail("name", "value '" + n.name + "' is used twice");
     if (n.enabled) g.nodes.push_back(n);
   }
   if (g.nodes.empty()) c.Fail("nodes", "must list at least one enabled node");
   c.Finish();
   return g;
+}
+
+// The graph's `vars:` with the --set overrides (which must name declared ones).
+Vars DeclaredVars(const YAML::Node& root, const std::string& origin, const Vars& overrides) {
+  Vars vars;
+  if (root["vars"]) {
+    if (!root["vars"].IsMap()) throw ConfigError(origin + ": vars: must be a mapping");
+    for (const auto& kv : root["vars"]) {
+      vars[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    }
+  }
+  for (const auto& [key, value] : overrides) {
+    if (vars.count(key) == 0) {
+      throw ConfigError(origin + ": vars." + key +
+                        ": --set names a variable the graph does not declare");
+    }
+    vars[key] = value;
+  }
+  return vars;
+}
+
+// Substitutes the variables into every string value of the parsed graph except the
+// nodes' commands (ReadCommand substitutes word by word) and `vars:` itself: a value is
+// never spliced into the YAML text, so it cannot add keys, nodes or arguments.
+void SubstituteScalars(YAML::Node node, const Vars& vars, const std::string& origin) {
+  if (node.IsScalar()) {
+    node = Substitute(node.Scalar(), vars, origin);
+  } else if (node.IsSequence()) {
+    for (YAML::Node child : node) SubstituteScalars(child, vars, origin);
+  } else if (node.IsMap()) {
+    for (auto kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "command" && key != "vars") SubstituteScalars(kv.second, vars, origin);
+    }
+  }
 }
 
 void ReplaceAll(std::string* s, const std::string& from, const std::string& to) {
@@ -85,45 +147,6 @@ bool Graph::HasSimulator() const {
   return false;
 }
 
-// Substitutes ${NAME} for the graph's variables; ${RUN_DIR}, ${REPO} and ${BUILD} are
-// left for Expand() at spawn time.
-std::string SubstituteVars(const std::string& yaml, const std::string& origin,
-                           const Vars& overrides) {
-  Vars vars;
-  const ConfigReader raw = ConfigReader::FromString(yaml, origin);
-  if (raw.HasChild("vars")) {
-    const ConfigReader v = raw.Child("vars");
-    for (const std::string& key : v.Keys()) vars[key] = v.GetString(key);
-  }
-  for (const auto& [key, value] : overrides) {
-    if (vars.count(key) == 0) {
-      throw ConfigError(origin + ": vars." + key +
-                        ": --set names a variable the graph does not declare");
-    }
-    vars[key] = value;
-  }
-  static const std::set<std::string> kSpawnTime = {"RUN_DIR", "REPO", "BUILD"};
-  std::string out;
-  size_t i = 0;
-  while (i < yaml.size()) {
-    const size_t at = yaml.find("${", i);
-    if (at == std::string::npos) break;
-    const size_t end = yaml.find('}', at);
-    if (end == std::string::npos) break;
-    const std::string name = yaml.substr(at + 2, end - at - 2);
-    out += yaml.substr(i, at - i);
-    if (kSpawnTime.count(name)) {
-      out += yaml.substr(at, end - at + 1);
-    } else if (vars.count(name)) {
-      out += vars[name];
-    } else {
-      throw ConfigError(origin + ": ${" + name + "}: not a declared variable (see vars:)");
-    }
-    i = end + 1;
-  }
-  return out + yaml.substr(i);
-}
-
 Graph LoadGraph(const std::string& path, const Vars& overrides) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
@@ -133,7 +156,17 @@ Graph LoadGraph(const std::string& path, const Vars& overrides) {
 }
 
 Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides) {
-  return ReadGraph(ConfigReader::FromString(SubstituteVars(yaml, origin, overrides), origin));
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                      ": " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(origin + ": top level must be a mapping of keys");
+  const Vars vars = DeclaredVars(root, origin, overrides);
+  SubstituteScalars(root, vars, origin);
+  return ReadGraph(ConfigReader::FromNode(root, origin), vars);
 }
 
 std::vector<std::string> Expand(const std::vector<std::string>& argv, const std::string& run_dir,

@@ -34,12 +34,13 @@ struct Graph {
   bool HasSimulator() const;
 };
 
-// Variables: a graph may declare `vars:` (name: default value); every ${NAME} in the
-// file's text is replaced by `overrides[NAME]` or that default before it is parsed, so
-// one graph serves several control modes (e.g. --set FF_MODE=exact); write lines that
-// hold ${...} in YAML block style (a flow map's braces would clash). Nodes with
-// `enabled: false` are dropped. Throws ConfigError naming the file, key and value
-// (an unknown ${NAME} included).
+// Variables: a graph may declare `vars:` (name: default value); after the file is parsed,
+// every ${NAME} in a string value is replaced by `overrides[NAME]` or that default, so one
+// graph serves several control modes (e.g. --set FF_MODE=exact). A value is substituted
+// into parsed strings, never into the YAML text, and into a command word by word: whatever
+// it holds, it stays one value, one argument. Write values that hold ${...} in YAML block
+// style (a flow map's braces would clash). Nodes with `enabled: false` are dropped. Throws
+// ConfigError naming the file, key and value (an unknown ${NAME} included).
 using Vars = std::map<std::string, std::string>;
 Graph LoadGraph(const std::string& path, const Vars& overrides = {});
 Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides = {});

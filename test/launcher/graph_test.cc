@@ -59,9 +59,28 @@ TEST(Graph, VariablesSelectModesAndDisableNodes) {
                ConfigError);
 }
 
+// A --set value is substituted into parsed strings, never into the YAML text: YAML in it
+// adds no node and no key, and spaces in it add no argument.
+TEST(Graph, SetValuesCannotAddNodesKeysOrArguments) {
+  const std::string yaml =
+      "name: g\nvars: {MODE: exact, ON: 'true'}\nnodes:\n"
+      "  - name: ff\n"
+      "    command: occ_feedforward --mode ${MODE}\n"
+      "    enabled: ${ON}\n";
+  const std::string evil = "exact\n  - name: evil\n    command: rm -rf /tmp/x";
+  const Graph g = ParseGraph(yaml, "g.yaml", {{"MODE", evil}});
+  ASSERT_EQ(g.nodes.size(), 1u);
+  EXPECT_EQ(g.nodes[0].command, (std::vector<std::string>{"occ_feedforward", "--mode", evil}));
+  const Graph spaced = ParseGraph(yaml, "g.yaml", {{"MODE", "exact --config /etc/passwd"}});
+  EXPECT_EQ(spaced.nodes[0].command.size(), 3u);
+  EXPECT_EQ(spaced.nodes[0].command[2], "exact --config /etc/passwd");
+  // A value that is not a boolean where one is needed is a clear error, not YAML.
+  EXPECT_THROW(ParseGraph(yaml, "g.yaml", {{"ON", "true\n    restart: always"}}), ConfigError);
+}
+
 TEST(Graph, ShippedGraphsLoad) {
-  for (const char* f :
-       {"config/graphs/sim.yaml", "config/graphs/robot.yaml", "config/graphs/base_station.yaml"}) {
+  for (const char* f : {"config/graphs/sim.yaml", "config/graphs/sim_composed.yaml",
+                        "config/graphs/robot.yaml", "config/graphs/base_station.yaml"}) {
     EXPECT_NO_THROW(LoadGraph(f)) << f;
   }
 }
