@@ -27,9 +27,12 @@ Exit: 0 identical, 1 different, 2 bad input, 3 the recording lost inputs (record
 import argparse
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
+
+import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import occlog  # noqa: E402
@@ -42,31 +45,54 @@ NOT_CONTROL = ("sim", "teleop", "motor_bridge", "can_emulator")
 REPLAY_QUEUE = 1000
 
 
-def control_nodes(run_info):
-    """The recorded run's control nodes, in start order, with their exact argv."""
+# The binaries a replay may start: a run.json is data, so a crafted run folder must not be
+# able to make the replay run any other program, or pass it a variable or a split word.
+CONTROL_BINARIES = ("occ_drivetrain", "occ_planar_control", "occ_feedforward", "occ_feedback",
+                    "occ_composed")
+NODE_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+
+def control_nodes(run_info, build):
+    """The recorded run's control nodes, in start order: argv with argv[0] this build's binary.
+
+    Raises ValueError naming a node whose binary is not a control node's, whose name is not a
+    plain word, or one of whose arguments holds whitespace or '${'."""
     nodes = {}
     for name, argv in run_info["nodes"].items():
         binary = Path(argv[0]).name
         if name in NOT_CONTROL or binary in ("occ_sim", "occ_teleop", "occ_motor_bridge",
-                                             "lcm-logger"):
+                                             "lcm-logger", "occ_record"):
             continue
+        if binary not in CONTROL_BINARIES:
+            raise ValueError(f"node {name!r}: {argv[0]!r} is not a control node's binary "
+                             f"({', '.join(CONTROL_BINARIES)})")
+        if not NODE_NAME.match(name):
+            raise ValueError(f"node {name!r}: not a plain node name")
+        for a in argv[1:]:
+            if "${" in a or any(c.isspace() for c in a):
+                raise ValueError(f"node {name!r}: argument {a!r} holds whitespace or '${{'")
+        argv = [str((Path(build) / "bin" / binary).resolve())] + list(argv[1:])
         nodes[name] = argv if "--lcm-queue" in argv else argv + ["--lcm-queue", str(REPLAY_QUEUE)]
     return nodes
 
 
 def write_graph(path, nodes, log, speed, logplayer):
-    lines = ["# Written by occ replay.", "name: replay", "record: true", "nodes:"]
-    for name, argv in nodes.items():
-        lines += [f"  - name: {name}", f"    command: {' '.join(argv)}"]
+    """The replay's graph, written with a YAML emitter (no value is spliced into YAML text)."""
+    for word in (str(logplayer), str(log)):
+        if "${" in word or any(c.isspace() for c in word):
+            raise ValueError(f"{word!r} holds whitespace or '${{': not usable in a graph command")
     regexp = "^(" + "|".join(INPUTS) + ")$"
-    lines += ["  - name: logplayer",
-              f"    command: {logplayer} --speed={speed} --regexp={regexp} {log}",
-              "    wait_ready: false",
-              "    check: false",  # a third-party binary: no --check
-              # Recorded motor states must never reach a real robot: isolate like a simulator.
-              "    simulator: true",
-              "    ends_graph: true"]
-    path.write_text("\n".join(lines) + "\n")
+    graph = {"name": "replay", "record": True,
+             "nodes": [{"name": name, "command": " ".join(argv)} for name, argv in nodes.items()]}
+    graph["nodes"].append({
+        "name": "logplayer",
+        "command": f"{logplayer} --speed={speed} --regexp={regexp} {log}",
+        "wait_ready": False,
+        "check": False,  # a third-party binary: no --check
+        # Recorded motor states must never reach a real robot: isolate like a simulator.
+        "simulator": True,
+        "ends_graph": True})
+    path.write_text("# Written by occ replay.\n" + yaml.safe_dump(graph, sort_keys=False))
 
 
 def lost_inputs(log, build):
@@ -174,7 +200,11 @@ def main():
         print(f"occ replay: {run_dir} needs run.lcmlog and run.json (recorded by ./occ launch)",
               file=sys.stderr)
         return 2
-    nodes = control_nodes(json.loads(info_file.read_text()))
+    try:
+        nodes = control_nodes(json.loads(info_file.read_text()), args.build)
+    except (ValueError, KeyError, TypeError, IndexError) as e:
+        print(f"occ replay: {info_file}: {e}", file=sys.stderr)
+        return 2
     if not nodes:
         print(f"occ replay: {info_file} lists no control nodes", file=sys.stderr)
         return 2
@@ -196,7 +226,12 @@ def main():
     out = Path(args.out) if args.out else run_dir / "replay"
     out.mkdir(parents=True, exist_ok=True)
     graph = out / "replay_graph.yaml"
-    write_graph(graph, nodes, inputs.resolve(), args.speed, Path(args.lcm_bin) / "lcm-logplayer")
+    try:
+        write_graph(graph, nodes, inputs.resolve(), args.speed,
+                    Path(args.lcm_bin) / "lcm-logplayer")
+    except ValueError as e:
+        print(f"occ replay: {e}", file=sys.stderr)
+        return 2
     print(f"[replay] {len(nodes)} control nodes ({', '.join(nodes)}) on the inputs of {inputs}")
     launch = [str(Path(args.build) / "bin" / "occ_launch"), str(graph), "--run-dir", str(out),
               "--status-interval-s", "0"]

@@ -17,3 +17,10 @@ add_test(NAME record_keeps_every_message_of_a_burst
          COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/record_burst_test.sh
                  ${PROJECT_BINARY_DIR} ${OCC_LCM_PREFIX}/bin ${PROJECT_SOURCE_DIR}/.venv/bin/python)
 set_tests_properties(record_keeps_every_message_of_a_burst PROPERTIES LABELS integration TIMEOUT 60)
+
+# A crafted run folder makes ./occ replay run nothing (run.json is data).
+add_test(NAME replay_refuses_crafted_run_folder
+         COMMAND ${PROJECT_SOURCE_DIR}/test/tools/replay_refuses_crafted_run_test.sh
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(replay_refuses_crafted_run_folder PROPERTIES LABELS integration TIMEOUT 60
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
