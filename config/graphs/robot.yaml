@@ -9,11 +9,13 @@ nodes:
     command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml
     host: robot
     restart: always
+    required: true  # its failure stops the graph: the drives' heartbeat then stops them
     stop_timeout_s: 2
   - name: drivetrain
     command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel OCC_WHEEL_FB
     host: robot
     restart: always
+    required: true
   - name: feedforward
     command: occ_feedforward --robot ${REPO}/config/robot.yaml --config ${REPO}/config/feedforward.yaml --input OCC_WHEEL_PLAN --output OCC_WHEEL_FF
     host: robot

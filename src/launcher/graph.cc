@@ -75,6 +75,13 @@ NodeSpec ReadNode(const ConfigReader& c, const Vars& vars) {
   n.ends_graph = c.GetBool("ends_graph", false);
   n.enabled = c.GetBool("enabled", true);
   n.check = c.GetBool("check", true);
+  n.restart_delay_s = c.GetDouble("restart_delay_s", n.restart_delay_s, Range::Closed(0.0, 60.0));
+  n.max_restart_delay_s = c.GetDouble("max_restart_delay_s", n.max_restart_delay_s,
+                                      Range::Closed(n.restart_delay_s, 600.0));
+  n.max_restarts = static_cast<int>(c.GetInt("max_restarts", n.max_restarts, 0, 1000000));
+  n.restart_window_s =
+      c.GetDouble("restart_window_s", n.restart_window_s, Range::Closed(0.1, 86400.0));
+  n.required = c.GetBool("required", false);
   c.Finish();
   return n;
 }

@@ -227,11 +227,7 @@ void Supervisor::OnExit(NodeRuntime* n, int status) {
   const bool restart =
       n->spec.restart == Restart::kAlways || (n->spec.restart == Restart::kOnFailure && !clean);
   if (restart) {
-    ++n->restarts;
-    Event(what + ", restarting (restart " + std::to_string(n->restarts) + ")");
-    if (!Spawn(n)) BeginStop("could not restart " + n->spec.name, 1);
-    // A restarted node does not hold up the start order again.
-    if (n->state == NodeState::kStarting) n->state = NodeState::kReady;
+    ScheduleRestart(n, what);
     return;
   }
   n->state = clean ? NodeState::kExited : NodeState::kFailed;
@@ -240,6 +236,50 @@ void Supervisor::OnExit(NodeRuntime* n, int status) {
     BeginStop(n->spec.name + " finished", 0);
   } else {
     BeginStop(n->spec.name + (clean ? " ended" : " failed") + " and has restart: never", 1);
+  }
+}
+
+// Backoff and limit (graph.h): the restart is due after the node's current delay, or the
+// node is marked failed; a required node's failure stops the graph.
+void Supervisor::ScheduleRestart(NodeRuntime* n, const std::string& what) {
+  const int64_t now = MonotonicUs();
+  const NodeSpec& spec = n->spec;
+  while (!n->restart_us.empty() && now - n->restart_us.front() > spec.restart_window_s * 1e6) {
+    n->restart_us.pop_front();
+  }
+  if (static_cast<int>(n->restart_us.size()) >= spec.max_restarts) {
+    n->state = NodeState::kFailed;
+    exit_code_ = 1;
+    char why[128];
+    std::snprintf(why, sizeof(why), "%zu restarts within %.0f s: marked failed",
+                  n->restart_us.size(), spec.restart_window_s);
+    Event(what + ", " + why);
+    if (spec.required) BeginStop("required node " + spec.name + " failed", 1);
+    return;
+  }
+  const bool ran_long = now - n->started_us > spec.max_restart_delay_s * 1e6;
+  if (n->next_delay_s < 0.0 || ran_long) n->next_delay_s = spec.restart_delay_s;
+  n->restart_us.push_back(now);
+  n->restart_at_us = now + static_cast<int64_t>(n->next_delay_s * 1e6);
+  n->state = NodeState::kWaiting;
+  char delay[64];
+  std::snprintf(delay, sizeof(delay), " in %.2f s", n->next_delay_s);
+  Event(what + ", restarting (restart " + std::to_string(n->restarts + 1) + delay + ")");
+  n->next_delay_s = std::min(2.0 * n->next_delay_s, spec.max_restart_delay_s);
+}
+
+void Supervisor::RestartDue() {
+  if (stopping_) return;
+  const int64_t now = MonotonicUs();
+  for (auto& n : nodes_) {
+    if (n.restart_at_us < 0 || now < n.restart_at_us) continue;
+    n.restart_at_us = -1;
+    ++n.restarts;
+    if (!Spawn(&n)) {
+      n.state = NodeState::kFailed;
+      BeginStop("could not restart " + n.spec.name, 1);
+      return;
+    }
   }
 }
 
@@ -337,6 +377,7 @@ void Supervisor::Poll() {
     }
   }
   Reap();
+  RestartDue();
   StartNextIfReady();
   const int64_t now = MonotonicUs();
   if (options_.status_period_s > 0 && now - last_status_us_ > options_.status_period_s * 1e6) {

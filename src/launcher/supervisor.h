@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <deque>
 #include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <string>
@@ -46,6 +47,9 @@ struct NodeRuntime {
   double cpu_percent = 0.0;
   int64_t cpu_ticks = 0;
   int64_t cpu_sample_us = 0;
+  std::deque<int64_t> restart_us;  // monotonic times of the restarts within the window
+  int64_t restart_at_us = -1;      // a restart is due then (backoff), or -1
+  double next_delay_s = -1.0;      // the backoff's next delay (< 0: the spec's first)
 };
 
 class Supervisor {
@@ -65,6 +69,8 @@ class Supervisor {
   bool Spawn(NodeRuntime* n);
   void Reap();
   void OnExit(NodeRuntime* n, int status);
+  void ScheduleRestart(NodeRuntime* n, const std::string& what);
+  void RestartDue();
   void OnHealth(const occ::health_t& h);
   void BeginStop(const std::string& why, int exit_code);
   bool StopStep();  // true once everything has exited

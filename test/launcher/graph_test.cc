@@ -78,6 +78,31 @@ TEST(Graph, SetValuesCannotAddNodesKeysOrArguments) {
   EXPECT_THROW(ParseGraph(yaml, "g.yaml", {{"ON", "true\n    restart: always"}}), ConfigError);
 }
 
+TEST(Graph, RestartBackoffLimitAndRequiredParseWithDefaults) {
+  const Graph d = ParseGraph("name: g\nnodes:\n  - {name: a, command: x}\n", "g");
+  EXPECT_DOUBLE_EQ(d.nodes[0].restart_delay_s, 0.1);
+  EXPECT_DOUBLE_EQ(d.nodes[0].max_restart_delay_s, 5.0);
+  EXPECT_EQ(d.nodes[0].max_restarts, 5);
+  EXPECT_DOUBLE_EQ(d.nodes[0].restart_window_s, 60.0);
+  EXPECT_FALSE(d.nodes[0].required);
+  const Graph g = ParseGraph(
+      "name: g\nnodes:\n  - {name: a, command: x, restart_delay_s: 0.5, max_restart_delay_s: 2,"
+      " max_restarts: 3, restart_window_s: 10, required: true}\n",
+      "g");
+  EXPECT_DOUBLE_EQ(g.nodes[0].restart_delay_s, 0.5);
+  EXPECT_DOUBLE_EQ(g.nodes[0].max_restart_delay_s, 2.0);
+  EXPECT_EQ(g.nodes[0].max_restarts, 3);
+  EXPECT_TRUE(g.nodes[0].required);
+  EXPECT_THROW(ParseGraph("name: g\nnodes:\n  - {name: a, command: x, restart_delay_s: 1,"
+                          " max_restart_delay_s: 0.5}\n",
+                          "g"),
+               ConfigError);
+  const Graph robot = LoadGraph("config/graphs/robot.yaml");
+  for (const NodeSpec& n : robot.nodes) {
+    EXPECT_EQ(n.required, n.name == "motor_bridge" || n.name == "drivetrain") << n.name;
+  }
+}
+
 TEST(Graph, ShippedGraphsLoad) {
   for (const char* f : {"config/graphs/sim.yaml", "config/graphs/sim_composed.yaml",
                         "config/graphs/robot.yaml", "config/graphs/base_station.yaml"}) {

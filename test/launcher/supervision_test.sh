@@ -60,6 +60,29 @@ alive() { [ -r "/proc/$1/stat" ] && ! awk '{exit $3 != "Z"}' "/proc/$1/stat"; }
 left=$(for k in $kids; do alive "$k" && echo "$k"; done | tr '\n' ' ')
 check "no child outlives a SIGKILLed launcher (left: '$left')" "[ -z '$left' ]"
 
+# 6. A crash-looping node backs off (0.1 s doubling), is marked failed after 5 restarts in
+#    60 s, and, being required, stops the graph; not required, the rest runs on and the
+#    exit code says a node failed.
+"$launch" "$graphs/crashloop.yaml" --run-dir "$tmp/loop" --status-interval-s 0 \
+  > "$tmp/loop.out" 2>&1
+rc=$?
+check "required crash-looper stops the graph with exit 1 (got $rc)" "[ $rc -eq 1 ]"
+check "it is marked failed after 5 restarts" \
+  "grep -q 'looper: .*5 restarts within 60 s: marked failed' $tmp/loop.out"
+check "the graph stops for it" "grep -q 'stopping graph: required node looper failed' $tmp/loop.out"
+delays=$(grep -o 'restarting (restart [0-9]* in [0-9.]* s)' "$tmp/loop.out" | awk '{print $5}' | tr '\n' ' ')
+check "restart delays double from 0.1 s ($delays)" "[ '$delays' = '0.10 0.20 0.40 0.80 1.60 ' ]"
+# The measured gaps between an exit and the next start follow the delays (within 60 ms).
+gaps=$(awk '/looper: exited/ {t=$2} /looper: started/ && t != "" {printf "%.2f ", $2 - t; t=""}' \
+  "$tmp/loop.out" | sed 's/s\]//g')
+check "measured restart gaps follow the delays ($gaps)" \
+  "echo '$gaps' | awk '{d=0.1; for (i=1;i<=NF;i++) {if (\$i < d || \$i > d+0.06) exit 1; d*=2} exit NF!=5}'"
+"$launch" "$graphs/crashloop.yaml" --set REQUIRED=false --run-dir "$tmp/loop2" \
+  --status-interval-s 0 > "$tmp/loop2.out" 2>&1
+rc=$?
+check "a failed optional node leaves the graph running to its end, exit 1 (got $rc)" \
+  "[ $rc -eq 1 ] && grep -q 'stopping graph: finisher finished' $tmp/loop2.out"
+
 if [ $fail -ne 0 ]; then
   for f in "$tmp"/*.out; do echo "== $f"; cat "$f"; done
 fi
