@@ -82,6 +82,8 @@ NodeSpec ReadNode(const ConfigReader& c, const Vars& vars) {
   n.restart_window_s =
       c.GetDouble("restart_window_s", n.restart_window_s, Range::Closed(0.1, 86400.0));
   n.required = c.GetBool("required", false);
+  n.liveness_timeout_s =
+      c.GetDouble("liveness_timeout_s", n.liveness_timeout_s, Range::Closed(0.1, 3600.0));
   c.Finish();
   return n;
 }

@@ -31,6 +31,9 @@ struct NodeSpec {
   int max_restarts = 5;
   double restart_window_s = 60.0;
   bool required = false;  // its failure stops the graph (the motor bridge, the drivetrain)
+  // Liveness: a node that has reported health and then stays silent this long is killed
+  // (SIGKILL) and restarted by its policy. Only for nodes with wait_ready (health).
+  double liveness_timeout_s = 1.0;
 };
 
 struct Graph {

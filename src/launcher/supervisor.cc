@@ -283,6 +283,24 @@ void Supervisor::RestartDue() {
   }
 }
 
+// A node whose health has gone silent is alive to the kernel but dead to the graph: it is
+// killed, and its exit takes the restart policy.
+void Supervisor::CheckLiveness() {
+  if (stopping_) return;
+  const int64_t now = MonotonicUs();
+  for (auto& n : nodes_) {
+    if (n.pid < 0 || !n.spec.wait_ready || n.last_health_us < 0) continue;
+    const double silent_s = (now - n.last_health_us) / 1e6;
+    if (silent_s <= n.spec.liveness_timeout_s) continue;
+    char why[96];
+    std::snprintf(why, sizeof(why), ": health silent for %.2f s (liveness %.2f s): SIGKILL",
+                  silent_s, n.spec.liveness_timeout_s);
+    Event(n.spec.name + why);
+    kill(-n.pid, SIGKILL);
+    n.last_health_us = -1;  // once per life
+  }
+}
+
 void Supervisor::Reap() {
   int status = 0;
   pid_t pid;
@@ -376,6 +394,7 @@ void Supervisor::Poll() {
     while (lcm_.handleTimeout(0) > 0) {
     }
   }
+  CheckLiveness();
   Reap();
   RestartDue();
   StartNextIfReady();

@@ -71,6 +71,7 @@ class Supervisor {
   void OnExit(NodeRuntime* n, int status);
   void ScheduleRestart(NodeRuntime* n, const std::string& what);
   void RestartDue();
+  void CheckLiveness();
   void OnHealth(const occ::health_t& h);
   void BeginStop(const std::string& why, int exit_code);
   bool StopStep();  // true once everything has exited

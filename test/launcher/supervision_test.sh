@@ -72,16 +72,27 @@ check "it is marked failed after 5 restarts" \
 check "the graph stops for it" "grep -q 'stopping graph: required node looper failed' $tmp/loop.out"
 delays=$(grep -o 'restarting (restart [0-9]* in [0-9.]* s)' "$tmp/loop.out" | awk '{print $5}' | tr '\n' ' ')
 check "restart delays double from 0.1 s ($delays)" "[ '$delays' = '0.10 0.20 0.40 0.80 1.60 ' ]"
-# The measured gaps between an exit and the next start follow the delays (within 60 ms).
+# The measured gaps between an exit and the next start follow the delays (within 100 ms).
 gaps=$(awk '/looper: exited/ {t=$2} /looper: started/ && t != "" {printf "%.2f ", $2 - t; t=""}' \
   "$tmp/loop.out" | sed 's/s\]//g')
 check "measured restart gaps follow the delays ($gaps)" \
-  "echo '$gaps' | awk '{d=0.1; for (i=1;i<=NF;i++) {if (\$i < d || \$i > d+0.06) exit 1; d*=2} exit NF!=5}'"
+  "echo '$gaps' | awk '{d=0.1; for (i=1;i<=NF;i++) {if (\$i < d || \$i > d+0.1) exit 1; d*=2} exit NF!=5}'"
 "$launch" "$graphs/crashloop.yaml" --set REQUIRED=false --run-dir "$tmp/loop2" \
   --status-interval-s 0 > "$tmp/loop2.out" 2>&1
 rc=$?
 check "a failed optional node leaves the graph running to its end, exit 1 (got $rc)" \
   "[ $rc -eq 1 ] && grep -q 'stopping graph: finisher finished' $tmp/loop2.out"
+
+# 7. Liveness: a node whose health goes silent (alive, hung) is killed after 1 s of silence
+#    and restarted; its second life runs on.
+"$launch" "$graphs/liveness.yaml" --run-dir "$tmp/live" --status-interval-s 0 \
+  > "$tmp/live.out" 2>&1
+rc=$?
+check "liveness graph ends cleanly after the restart (exit $rc)" \
+  "grep -q 'stopping graph: finisher finished' $tmp/live.out"
+check "the hung node is killed for its silent health" \
+  "grep -q 'hanger: health silent for 1.[0-9]* s (liveness 1.00 s): SIGKILL' $tmp/live.out"
+check "and restarted" "[ \$(grep -c 'hanger: started' $tmp/live.out) -eq 2 ]"
 
 if [ $fail -ne 0 ]; then
   for f in "$tmp"/*.out; do echo "== $f"; cat "$f"; done

@@ -24,12 +24,25 @@ int main(int argc, char** argv) {
   app.add_option("--crash-once-file", crash_once_file,
                  "crash (after --crash-after-s) only if this file does not exist yet; create it");
   app.add_flag("--ignore-term", ignore_term, "ignore SIGTERM (launcher must SIGKILL)");
+  double hang_after_s = -1.0;
+  std::string hang_once_file;
+  app.add_option("--hang-after-s", hang_after_s,
+                 "stop everything (health too) after this long, without exiting");
+  app.add_option("--hang-once-file", hang_once_file,
+                 "hang (after --hang-after-s) only if this file does not exist yet; create it");
   bool check = false;
   occ::AddCheckFlag(app, &check);
   CLI11_PARSE(app, argc, argv);
   if (check) {
     occ::ReportCheckPassed(name);
     return 0;
+  }
+  if (!hang_once_file.empty()) {
+    if (std::ifstream(hang_once_file).good()) {
+      hang_after_s = -1.0;  // second life: run steadily
+    } else {
+      std::ofstream(hang_once_file) << "hung once\n";
+    }
   }
   if (!crash_once_file.empty()) {
     if (std::ifstream(crash_once_file).good()) {
@@ -48,6 +61,7 @@ int main(int argc, char** argv) {
     counters.ready = t >= ready_after_s;
     counters.state = counters.ready ? "running" : "starting";
     if (crash_after_s >= 0 && t >= crash_after_s) std::abort();
+    while (hang_after_s >= 0 && t >= hang_after_s) pause();  // a live lock: silent, alive
   };
   opt.keep_going = [&] {
     return exit_after_s < 0 || (occ::MonotonicUs() - start) / 1e6 < exit_after_s;
