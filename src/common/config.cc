@@ -38,15 +38,17 @@ ConfigReader ConfigReader::FromFile(const std::string& path) {
   return FromString(buffer.str(), path);
 }
 
-ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string& origin) {
-  YAML::Node root;
+YAML::Node ConfigReader::ParseYaml(const std::string& yaml, const std::string& origin) {
   try {
-    root = YAML::Load(yaml);
+    return YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                       ": " + e.msg);
   }
-  return FromNode(root, origin);
+}
+
+ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string& origin) {
+  return FromNode(ParseYaml(yaml, origin), origin);
 }
 
 ConfigReader ConfigReader::FromNode(const YAML::Node& root, const std::string& origin) {

@@ -42,6 +42,8 @@ class ConfigReader {
   static ConfigReader FromString(const std::string& yaml, const std::string& origin);
   // An already parsed document (a mapping).
   static ConfigReader FromNode(const YAML::Node& root, const std::string& origin);
+  // Parses YAML text; throws ConfigError naming `origin` and the line of a syntax error.
+  static YAML::Node ParseYaml(const std::string& yaml, const std::string& origin);
 
   bool Has(const std::string& key) const;
   double GetDouble(const std::string& key, Range range = {}) const;

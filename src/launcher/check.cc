@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include "launcher/exec.h"
+
 namespace fs = std::filesystem;
 
 namespace occ::launch {
@@ -44,13 +46,7 @@ int RunCaptured(const std::vector<std::string>& argv, const std::string& log, do
       dup2(fd, STDOUT_FILENO);
       dup2(fd, STDERR_FILENO);
     }
-    setenv("LCM_DEFAULT_URL", "memq://", 1);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    std::fprintf(stderr, "cannot exec %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
+    ExecChild(argv, "memq://");  // argv[0] is a path: no PATH search
   }
   if (pid < 0) return -2;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

@@ -165,13 +165,7 @@ Graph LoadGraph(const std::string& path, const Vars& overrides) {
 }
 
 Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                      ": " + e.msg);
-  }
+  YAML::Node root = ConfigReader::ParseYaml(yaml, origin);
   if (!root.IsMap()) throw ConfigError(origin + ": top level must be a mapping of keys");
   const Vars vars = DeclaredVars(root, origin, overrides);
   SubstituteScalars(root, vars, origin);

@@ -15,6 +15,7 @@
 
 #include "common/enum_names.h"
 #include "common/node.h"
+#include "launcher/exec.h"
 
 namespace occ::launch {
 namespace {
@@ -38,13 +39,7 @@ pid_t ForkExec(const std::vector<std::string>& argv, const std::string& log_path
     dup2(log_fd, STDERR_FILENO);
     const int devnull = open("/dev/null", O_RDONLY);
     if (devnull >= 0) dup2(devnull, STDIN_FILENO);
-    setenv("LCM_DEFAULT_URL", lcm_url.c_str(), 1);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "cannot exec %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
+    ExecChild(argv, lcm_url);
   }
   close(log_fd);
   if (pid > 0) setpgid(pid, pid);
