@@ -97,16 +97,26 @@ const char* ToString(CommandState s) {
   return EnumName(s, kNames, "?");
 }
 
-bool PlanarController::SetCommand(const TeleopCommand& cmd, int64_t arrival_utime) {
+Offer PlanarController::Take(const TeleopCommand& cmd, int64_t arrival_utime) {
   if (!Finite(cmd) || std::abs(cmd.linear_speed_m_s) > config_.max_linear_speed_m_s ||
       std::abs(cmd.angular_speed_rad_s) > config_.max_angular_speed_rad_s) {
-    return false;
+    return Offer::kInvalid;
+  }
+  const int64_t timeout_us = std::llround(config_.teleop_timeout_s * 1e6);
+  const bool owner_silent =
+      source_utime_ < 0 || arrival_utime < 0 || arrival_utime - source_utime_ > timeout_us;
+  const bool stop = !cmd.deadman || (cmd.linear_speed_m_s == 0.0 && cmd.angular_speed_rad_s == 0.0);
+  if (!source_.empty() && cmd.source != source_ && !owner_silent) {
+    if (!stop) return Offer::kOtherSource;
+  } else {
+    source_ = cmd.source;
+    source_utime_ = arrival_utime;
   }
   command_ = cmd;
   has_command_ = true;
   arrival_utime_ = arrival_utime;
   stopping_early_ = false;
-  return true;
+  return Offer::kTaken;
 }
 
 CommandState PlanarController::Classify(int64_t tick_utime) const {
@@ -120,6 +130,7 @@ CommandState PlanarController::Classify(int64_t tick_utime) const {
 
 PlanarOutput PlanarController::Step(int64_t tick_utime, double dt_s) {
   if (has_command_ && arrival_utime_ < 0) arrival_utime_ = tick_utime;
+  if (!source_.empty() && source_utime_ < 0) source_utime_ = tick_utime;
   const double dt = std::clamp(dt_s, 0.0, config_.max_step_s);
   PlanarOutput out;
   out.state = Classify(tick_utime);

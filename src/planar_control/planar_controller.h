@@ -79,7 +79,11 @@ struct TeleopCommand {
   double linear_speed_m_s = 0.0;
   double angular_speed_rad_s = 0.0;
   bool deadman = false;
+  std::string source;  // teleop_t.source: "gamepad", "keyboard", "mission", ...
 };
+
+// What became of an offered command.
+enum class Offer { kTaken, kInvalid, kOtherSource };
 
 // kGoingStale: the command is not stale yet, but the stop ramp from the current speeds
 // would not end by the timeout if it started a tick later, so the speeds ramp to zero
@@ -102,8 +106,18 @@ class PlanarController {
 
   // Accepts a command that arrived at tick time `arrival_utime` (the newest tick seen
   // when it arrived; < 0 if no tick has been seen yet: the next Step() stamps it).
-  // Returns false and keeps the previous command if it is non-finite or out of range.
-  bool SetCommand(const TeleopCommand& cmd, int64_t arrival_utime);
+  // Returns false and keeps the previous command if it is non-finite or out of range, or
+  // comes from another source than the one that has the robot (see Take()).
+  bool SetCommand(const TeleopCommand& cmd, int64_t arrival_utime) {
+    return Take(cmd, arrival_utime) == Offer::kTaken;
+  }
+  // The same, saying why a command was not taken. One source at a time: the first source
+  // heard has the robot until it has been silent for teleop_timeout_s; another source's
+  // command is refused meanwhile (kOtherSource), except a stop (deadman released or zero
+  // speeds), which is always taken.
+  Offer Take(const TeleopCommand& cmd, int64_t arrival_utime);
+  // The source that has the robot ("" before the first command).
+  const std::string& source() const { return source_; }
 
   // One tick at tick time `tick_utime`; dt_s is clamped to [0, max_step_s].
   //
@@ -129,6 +143,8 @@ class PlanarController {
   TeleopCommand command_;
   bool has_command_ = false;
   int64_t arrival_utime_ = -1;
+  std::string source_;           // the source that has the robot
+  int64_t source_utime_ = -1;    // tick time of its newest command
   bool stopping_early_ = false;  // kGoingStale ramp under way; cleared by a new command
   BodySpeed body_;
 };

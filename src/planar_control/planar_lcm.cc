@@ -7,6 +7,7 @@ TeleopCommand FromLcm(const occ::teleop_t& msg) {
   c.linear_speed_m_s = msg.linear_speed_m_s;
   c.angular_speed_rad_s = msg.angular_speed_rad_s;
   c.deadman = msg.deadman;
+  c.source = msg.source;
   return c;
 }
 

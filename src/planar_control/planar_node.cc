@@ -47,10 +47,16 @@ void PlanarNode::OnTeleop(const occ::teleop_t& msg) {
 }
 
 void PlanarNode::TakeCommand(const occ::teleop_t& msg) {
-  if (controller_.SetCommand(FromLcm(msg), last_tick_utime_)) return;
+  const Offer offer = controller_.Take(FromLcm(msg), last_tick_utime_);
+  if (offer == Offer::kTaken) return;
   ++counters_.rejected;
   int64_t suppressed = 0;
-  if (reject_log_.Allow(&suppressed)) {
+  if (offer == Offer::kOtherSource && reject_log_.Allow(&suppressed)) {
+    spdlog::warn(
+        "planar_control: refused teleop from '{}': '{}' has the robot until it is silent for "
+        "{} s (a stop is always taken; {} more suppressed)",
+        msg.source, controller_.source(), controller_.config().teleop_timeout_s, suppressed);
+  } else if (offer == Offer::kInvalid && reject_log_.Allow(&suppressed)) {
     spdlog::warn(
         "planar_control: rejected teleop from '{}' (v={} m/s, omega={} rad/s): "
         "non-finite or beyond max_linear_speed_m_s={} / max_angular_speed_rad_s={}"

@@ -419,5 +419,29 @@ TEST(PlanarConfig, UnknownKeyIsRejected) {
   EXPECT_THROW(ParsePlanarConfig(yaml, "bad.yaml", RobotConfig{}), ConfigError);
 }
 
+// One teleop source at a time: the first source heard has the robot; another is refused
+// until the first has been silent for teleop_timeout_s; a stop from any source is taken.
+TEST(PlanarController, OneTeleopSourceAtATimeAndAStopFromAnyIsTaken) {
+  PlanarController pc(Config());
+  const int64_t timeout_us = std::llround(Config().teleop_timeout_s * 1e6);
+  auto from = [](const char* source, TeleopCommand c) {
+    c.source = source;
+    return c;
+  };
+  EXPECT_EQ(pc.Take(from("gamepad", Cmd(0.02, 0.0)), 0), Offer::kTaken);
+  EXPECT_EQ(pc.source(), "gamepad");
+  EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.05, 0.0)), 2000), Offer::kOtherSource);
+  EXPECT_EQ(pc.Take(from("gamepad", Cmd(0.03, 0.0)), 4000), Offer::kTaken);
+  EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.0, 0.0)), 6000), Offer::kTaken);          // stop
+  EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.05, 0.0, false)), 8000), Offer::kTaken);  // deadman
+  EXPECT_EQ(pc.source(), "gamepad");  // a stop does not take the robot
+  int64_t k = 5;
+  EXPECT_EQ(RunTicks(pc, &k, 100).body.linear_m_s, 0.0);  // the stop took effect
+  EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.05, 0.0)), 4000 + timeout_us), Offer::kOtherSource);
+  EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.05, 0.0)), 4001 + timeout_us), Offer::kTaken);
+  EXPECT_EQ(pc.source(), "keyboard");  // the gamepad has been silent for the timeout
+  EXPECT_EQ(pc.Take(from("gamepad", Cmd(1e9, 0.0)), 4002 + timeout_us), Offer::kInvalid);
+}
+
 }  // namespace
 }  // namespace occ::planar

@@ -163,6 +163,21 @@ TEST_F(PlanarNodeTest, ExpiredWaitPlansWithNewestCommandAndStopsWaiting) {
   EXPECT_EQ(plans_.size(), 3u);
 }
 
+TEST_F(PlanarNodeTest, SecondTeleopSourceIsRefusedAndCountedWhileTheFirstIsLive) {
+  Teleop(0.02, 0.0, true, 0);  // source "test"
+  Tick(1, 2000);
+  teleop_t t{};
+  t.tick_seq = -1;
+  t.source = "intruder";
+  t.linear_speed_m_s = -0.02;
+  t.deadman = true;
+  lcm_.publish(channel::kTeleop, &t);
+  Pump();
+  Tick(2, 4000);
+  EXPECT_EQ(node_.counters().rejected, 1);
+  EXPECT_DOUBLE_EQ(plans_.back().speed_m_s[kFrontLeft], 0.02);
+}
+
 TEST_F(PlanarNodeTest, WallClockStampedTeleopIsNeverWaitedFor) {
   Tick(1, 2000);
   Teleop(0.02, 0.0, true, 1765500000000000);  // gamepad: wall clock
@@ -247,14 +262,14 @@ TEST(LockstepPlanarNode, CommandTiedToNoTickIsTakenOnArrivalAndNeverWaitedFor) {
   rig.Tick(0);
   rig.Command(0);
   teleop_t t{};
-  t.utime = 1765500000000000;  // a gamepad's wall clock
+  t.utime = 1765500000000000;  // the mission, now on the wall clock
   t.tick_seq = -1;
-  t.source = "gamepad";
+  t.source = "mission";  // the same source: another would be refused (one at a time)
   t.linear_speed_m_s = -0.02;
   t.deadman = true;
   rig.lcm.publish(channel::kTeleop, &t);
   rig.Pump();
-  rig.Tick(1);  // no longer waited for: planned at once, with the gamepad's command
+  rig.Tick(1);  // no longer waited for: planned at once, with the untied command
   EXPECT_FALSE(rig.node.waiting());
   ASSERT_EQ(rig.plans.size(), 2u);
   EXPECT_LT(rig.plans[1].speed_m_s[kFrontLeft], 0.0);
