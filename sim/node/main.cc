@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <filesystem>
 
 #include "common/config.h"
@@ -42,9 +43,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 600000));
   app.add_option("--substep-s", substep_s, "maximum integration substep")
       ->check(CLI::Range(1e-6, 0.01));
-  bool check = false;
+  bool check = false, allow_shared = false;
   occ::AddCheckFlag(app, &check);
+  app.add_flag("--allow-shared-network", allow_shared,
+               "\033[31mrun on a shared network (its motor states could reach a real robot's "
+               "stack!); also set by occ_launch --allow-shared-network "
+               "(OCC_ALLOW_SHARED_NETWORK=1)\033[0m");
   CLI11_PARSE(app, argc, argv);
+  const std::string url = occ::ResolveLcmUrl(lcm_url);
+  const char* forced = std::getenv("OCC_ALLOW_SHARED_NETWORK");
+  if (forced != nullptr && std::string(forced) == "1") allow_shared = true;
+  if (!check && !allow_shared && url.rfind("memq://", 0) != 0 && !occ::InPrivateNetwork()) {
+    spdlog::error(
+        "occ_sim: refusing to run on a shared network (LCM URL {}): a simulation must never be "
+        "able to command a real robot. Run it in a private network namespace (occ_launch does), "
+        "on memq://, or pass --allow-shared-network if you mean it.",
+        url);
+    return 2;
+  }
   try {
     const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
     const occ::sim::Track track = occ::sim::LoadTrack(track_file);

@@ -46,7 +46,7 @@ std::string UtcNow() {
 
 // Returns only if this process may use udpm: it is in a private network namespace.
 int EnsureIsolated(int argc, char** argv, const std::string& bin_dir) {
-  if (occ::launch::InPrivateNetwork()) return 0;
+  if (occ::InPrivateNetwork()) return 0;
   if (getenv("OCC_ISOLATED") != nullptr) {
     std::fprintf(stderr, "occ_bench: could not create a private network namespace\n");
     return 2;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 
 namespace occ {
 namespace {
@@ -112,6 +113,25 @@ bool Throttle::Allow(int64_t* suppressed) {
   suppressed_ = 0;
   last_us_ = now;
   return true;
+}
+
+bool InPrivateNetwork() {
+  // /proc/self/net/dev lists the interfaces of this process's network namespace
+  // (/sys/class/net would show the namespace sysfs was mounted in).
+  std::ifstream in("/proc/self/net/dev");
+  if (!in) return false;
+  std::string line;
+  int interfaces = 0;
+  bool only_lo = true;
+  while (std::getline(in, line)) {
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;  // the two header lines
+    std::string name = line.substr(0, colon);
+    name.erase(0, name.find_first_not_of(' '));
+    ++interfaces;
+    if (name != "lo") only_lo = false;
+  }
+  return interfaces > 0 && only_lo;
 }
 
 }  // namespace occ

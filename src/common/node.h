@@ -39,6 +39,10 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 // `flag` if non-empty, else $LCM_DEFAULT_URL, else kDefaultLcmUrl.
 std::string ResolveLcmUrl(const std::string& flag);
 
+// True if this process sees no network interface other than lo (a private network
+// namespace): its LCM traffic cannot reach a real robot (docs/DESIGN.md §4).
+bool InPrivateNetwork();
+
 // Queue capacity of control-channel subscriptions (docs/DESIGN.md §3/§4). LCM drops a message
 // that arrives while its subscription's queue is full, so with 1 a node that falls behind
 // handles the one message that waited and loses what came meanwhile: it never works

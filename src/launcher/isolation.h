@@ -6,10 +6,9 @@
 #include <string>
 #include <vector>
 
-namespace occ::launch {
+#include "common/node.h"  // InPrivateNetwork()
 
-// True if this process sees no network interface other than lo.
-bool InPrivateNetwork();
+namespace occ::launch {
 
 // Re-executes `argv` inside a new network namespace with lo up and multicast routed on
 // it: as root with unshare -n, otherwise through an unprivileged user namespace

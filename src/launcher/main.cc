@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <optional>
@@ -103,7 +104,7 @@ int EmitSystemd(const occ::launch::Graph& graph, const Flags& flags, const std::
 // true where this process may go on; otherwise it has printed why.
 bool IsolatedEnough(const occ::launch::Graph& graph, const Flags& flags, int argc, char** argv,
                     const std::string& bin_dir) {
-  if (!graph.HasSimulator() || occ::launch::InPrivateNetwork()) return true;
+  if (!graph.HasSimulator() || occ::InPrivateNetwork()) return true;
   if (getenv("OCC_ISOLATED") != nullptr) {
     std::fprintf(stderr, "occ_launch: could not create a private network namespace\n");
     return false;
@@ -153,7 +154,7 @@ int Supervise(const occ::launch::Graph& graph, const Flags& flags, const std::st
   }
   std::printf("[launch] graph %s, run folder %s, LCM %s%s\n", graph.name.c_str(),
               opt.run_dir.c_str(), graph.lcm_url.c_str(),
-              occ::launch::InPrivateNetwork() ? " (private network namespace)" : "");
+              occ::InPrivateNetwork() ? " (private network namespace)" : "");
   occ::launch::Supervisor supervisor(graph, opt);
   return supervisor.Run(occ::InstallStopSignals());
 }
@@ -172,6 +173,8 @@ int main(int argc, char** argv) {
   if (!flags.emit_dir.empty()) return EmitSystemd(*graph, flags, repo_dir, bin_dir);
   if (flags.check) return Check(*graph, flags, repo_dir, bin_dir) ? 0 : 2;
   if (!IsolatedEnough(*graph, flags, argc, argv, bin_dir)) return 2;
+  // The user's explicit choice reaches the simulator, which refuses a shared network too.
+  if (flags.allow_shared) setenv("OCC_ALLOW_SHARED_NETWORK", "1", 1);
   if (!Check(*graph, flags, repo_dir, bin_dir)) {
     std::fprintf(stderr, "occ_launch: graph %s fails its check: not started\n",
                  graph->name.c_str());
