@@ -28,7 +28,7 @@ void FeedbackController::Reset() {
   integral_ = {};
   correction_ = {};
   previous_state_utime_ = -1;
-  previous_step_utime_ = -1;
+  step_clock_.Restart();
 }
 
 bool FeedbackController::OnWheelState(const WheelState& state) {
@@ -63,10 +63,7 @@ void FeedbackController::FilterTorques(const WheelState& state) {
 
 WheelSetpoints FeedbackController::Step(const WheelSetpoints& in, Status* status) {
   *status = Status{};
-  const double dt_s = previous_step_utime_ < 0
-                          ? 0.0
-                          : std::clamp((in.utime - previous_step_utime_) * 1e-6, 0.0, 0.1);
-  previous_step_utime_ = in.utime;
+  const double dt_s = step_clock_.Advance(in.utime);
   if (!have_state_ || in.utime - last_state_.utime > config_.stale_timeout_s * 1e6) {
     status->reason = "stale";
     integral_ = {};
