@@ -90,7 +90,7 @@ class FeedbackController {
   int64_t previous_state_utime_ = -1;
   std::array<double, 2> integral_{};    // per side [m/s]
   std::array<double, 2> correction_{};  // u per side after the rate limit [m/s]
-  TickClock step_clock_{0.1};  // dt of the set-points, at most 0.1 s
+  TickClock step_clock_{0.1};           // dt of the set-points, at most 0.1 s
 };
 
 }  // namespace occ::feedback
