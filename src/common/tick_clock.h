@@ -23,7 +23,6 @@ class TickClock {
   }
   // The next Advance() is a first one again (dt = 0).
   void Restart() { last_utime_ = -1; }
-  int64_t last_utime() const { return last_utime_; }
 
  private:
   double max_dt_s_;

@@ -84,7 +84,6 @@ class TickJoin {
   }
   size_t waiting() const { return waiting_.size(); }
   bool synced() const { return synced_; }
-  int64_t last_handled_seq() const { return handled_seq_; }
   const TickJoinCounters& counters() const { return counters_; }
 
  private:
