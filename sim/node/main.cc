@@ -15,6 +15,25 @@
 #include "common/node_flags.h"
 #include "sim/node/sim_node.h"
 
+namespace {
+
+// A simulator must never be able to command a real robot: outside a private network
+// namespace it runs only on memq:// or when forced (--allow-shared-network, or
+// OCC_ALLOW_SHARED_NETWORK=1 from occ_launch --allow-shared-network). True if refused.
+bool RefusedOnSharedNetwork(const std::string& url, bool allow_shared) {
+  const char* forced = std::getenv("OCC_ALLOW_SHARED_NETWORK");
+  if (allow_shared || (forced != nullptr && std::string(forced) == "1")) return false;
+  if (url.rfind("memq://", 0) == 0 || occ::InPrivateNetwork()) return false;
+  spdlog::error(
+      "occ_sim: refusing to run on a shared network (LCM URL {}): a simulation must never be "
+      "able to command a real robot. Run it in a private network namespace (occ_launch does), "
+      "on memq://, or pass --allow-shared-network if you mean it.",
+      url);
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"OCC physics simulator: publishes OCC_MOTOR_STATE like the motor bridge"};
   std::string track_file, robot_file = "config/robot.yaml", mode = "realtime", lcm_url;
@@ -50,17 +69,7 @@ int main(int argc, char** argv) {
                "stack!); also set by occ_launch --allow-shared-network "
                "(OCC_ALLOW_SHARED_NETWORK=1)\033[0m");
   CLI11_PARSE(app, argc, argv);
-  const std::string url = occ::ResolveLcmUrl(lcm_url);
-  const char* forced = std::getenv("OCC_ALLOW_SHARED_NETWORK");
-  if (forced != nullptr && std::string(forced) == "1") allow_shared = true;
-  if (!check && !allow_shared && url.rfind("memq://", 0) != 0 && !occ::InPrivateNetwork()) {
-    spdlog::error(
-        "occ_sim: refusing to run on a shared network (LCM URL {}): a simulation must never be "
-        "able to command a real robot. Run it in a private network namespace (occ_launch does), "
-        "on memq://, or pass --allow-shared-network if you mean it.",
-        url);
-    return 2;
-  }
+  if (!check && RefusedOnSharedNetwork(occ::ResolveLcmUrl(lcm_url), allow_shared)) return 2;
   try {
     const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
     const occ::sim::Track track = occ::sim::LoadTrack(track_file);
