@@ -3,5 +3,5 @@
 find_library(OCC_SOCKETCAN_LIB socketcan REQUIRED)
 occ_library(occ_canopen
   SOURCES codec.cc object_dictionary.cc pdo.cc sdo_client.cc heartbeat.cc cia402.cc
-          memory_bus.cc can_socket.cc bus_load.cc
+          memory_bus.cc can_socket.cc local_bus.cc bus_load.cc
   DEPS ${OCC_SOCKETCAN_LIB})

@@ -8,6 +8,7 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/uio.h>
 #include <unistd.h>
 
@@ -16,6 +17,8 @@
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
+
+#include "canopen/kernel_frame.h"
 
 namespace occ::canopen {
 
@@ -54,6 +57,17 @@ CanSocket::CanSocket(const CanSocketOptions& options) : options_(options) {
       ::setsockopt(guard.fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
     ThrowErrno("setsockopt(SO_RCVBUF)");
   }
+  if (!options.accept_ids.empty()) {
+    std::vector<can_filter> filters;
+    for (uint32_t id : options.accept_ids) {
+      // The mask includes the EFF and RTR flags: only standard-id data frames match.
+      filters.push_back({id & CAN_SFF_MASK, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
+    }
+    if (::setsockopt(guard.fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                     static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
+      ThrowErrno("setsockopt(CAN_RAW_FILTER)");
+    }
+  }
   if (options.receive_error_frames) {
     const can_err_mask_t mask = CAN_ERR_MASK;
     if (::setsockopt(guard.fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask) != 0) {
@@ -73,11 +87,9 @@ CanSocket::~CanSocket() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-namespace {
-
 can_frame ToKernel(const CanFrame& f) {
   can_frame k{};
-  k.can_id = f.id & CAN_SFF_MASK;
+  k.can_id = f.extended ? ((f.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (f.id & CAN_SFF_MASK);
   if (f.rtr) k.can_id |= CAN_RTR_FLAG;
   k.can_dlc = f.dlc > 8 ? 8 : f.dlc;
   std::memcpy(k.data, f.data.data(), k.can_dlc);
@@ -88,11 +100,15 @@ CanFrame FromKernel(const can_frame& k) {
   CanFrame f;
   f.error = (k.can_id & CAN_ERR_FLAG) != 0;
   f.rtr = (k.can_id & CAN_RTR_FLAG) != 0;
-  f.id = f.error ? (k.can_id & CAN_ERR_MASK) : (k.can_id & CAN_EFF_MASK);
+  f.extended = !f.error && (k.can_id & CAN_EFF_FLAG) != 0;
+  f.id = f.error ? (k.can_id & CAN_ERR_MASK)
+                 : (k.can_id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK));
   f.dlc = k.can_dlc > 8 ? 8 : k.can_dlc;
   std::memcpy(f.data.data(), k.data, f.dlc);
   return f;
 }
+
+namespace {
 
 SendResult Classify(int err) {
   return (err == ENOBUFS || err == EAGAIN || err == EWOULDBLOCK) ? SendResult::kQueueFull
@@ -198,6 +214,12 @@ BusStatus CanSocket::ReadStatus() {
 bool CanSocket::RestartBus() {
   if (options_.virtual_bus) return false;
   return can_do_restart(options_.interface.c_str()) == 0;
+}
+
+bool IsHardwareInterface(const std::string& interface) {
+  if (interface.empty() || interface.find('/') != std::string::npos) return false;
+  struct stat st {};
+  return ::stat(("/sys/class/net/" + interface + "/device").c_str(), &st) == 0;
 }
 
 void ConfigureCanInterface(const std::string& interface, uint32_t bitrate, uint32_t restart_ms) {

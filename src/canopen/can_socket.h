@@ -8,7 +8,9 @@
 // because a 1000-frame burst overruns the default buffer (docs/DESIGN.md §5).
 //
 // With `virtual_bus` (vcan) the libsocketcan state/counter/restart calls are skipped:
-// vcan has no link data for them.
+// vcan has no link data for them. `accept_ids` installs CAN_RAW_FILTER: the kernel then
+// delivers only data frames with those 11-bit ids (never 29-bit ones, never remote
+// frames), so a busy bus costs the reader nothing for frames that are not its own.
 #pragma once
 
 #include <string>
@@ -23,6 +25,7 @@ struct CanSocketOptions {
   bool virtual_bus = false;
   int receive_buffer_bytes = 1 << 20;
   bool receive_error_frames = true;
+  std::vector<uint32_t> accept_ids;  // empty: every frame
 };
 
 class CanSocket : public FrameTransport {
@@ -50,6 +53,11 @@ class CanSocket : public FrameTransport {
   size_t rx_next_ = 0;
   bool rx_drained_ = false;  // the last batch was short: the queue was empty
 };
+
+// True if `interface` is backed by hardware (it has a device in sysfs: a CAN controller
+// or USB adapter), false for vcan, vxcan and names that do not exist. Emulators refuse
+// hardware: frames they send there would reach a real robot's drives.
+bool IsHardwareInterface(const std::string& interface);
 
 // Sets bitrate and restart-ms (interface stopped, configured, started again) with
 // libsocketcan. Throws std::runtime_error naming the call that failed. Not for vcan.

@@ -18,6 +18,7 @@ inline constexpr uint16_t kPositionActual = 0x6064;         // int32, increments
 inline constexpr uint16_t kVelocityActual = 0x606C;         // int32, velocity units
 inline constexpr uint16_t kRatedCurrent = 0x6075;           // uint32, mA
 inline constexpr uint16_t kCurrentActual = 0x6078;          // int16, per mille of rated current
+inline constexpr uint16_t kMaxMotorSpeed = 0x6080;           // uint32, velocity units (as 0x60FF)
 inline constexpr uint16_t kQuickStopDeceleration = 0x6085;  // uint32, velocity units / s
 inline constexpr uint16_t kTargetVelocity = 0x60FF;         // int32, velocity units
 inline constexpr uint16_t kErrorCode = 0x603F;

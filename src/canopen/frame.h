@@ -1,7 +1,9 @@
 // CAN frames and the CANopen pre-defined connection set (CiA 301 §7.3.5).
 //
-// A CanFrame is the library's own value type (classic CAN, 11-bit ids, up to 8 data
-// bytes); only CanSocket converts it to the kernel's struct can_frame.
+// A CanFrame is the library's own value type (classic CAN, up to 8 data bytes); only the
+// transports convert it to the kernel's struct can_frame. CANopen uses 11-bit ids only: a
+// frame with a 29-bit id is marked `extended` and never taken for a CANopen object, however
+// its low bits read (0x00000181 extended is not TPDO1 of node 1).
 #pragma once
 
 #include <array>
@@ -10,11 +12,12 @@
 namespace occ::canopen {
 
 struct CanFrame {
-  uint32_t id = 0;  // 11-bit identifier, or error class bits when `error` is set
+  uint32_t id = 0;  // 11-bit identifier (29-bit if `extended`), or error class bits
   uint8_t dlc = 0;  // 0..8
   std::array<uint8_t, 8> data{};
   bool rtr = false;
-  bool error = false;  // an error frame reported by the controller (CAN_ERR_FLAG)
+  bool error = false;     // an error frame reported by the controller (CAN_ERR_FLAG)
+  bool extended = false;  // 29-bit identifier (CAN_EFF_FLAG): not CANopen
 };
 
 // Function codes of the pre-defined connection set; COB-ID = code + node id.
