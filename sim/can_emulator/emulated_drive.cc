@@ -1,5 +1,6 @@
 #include "can_emulator/emulated_drive.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "canopen/pdo.h"
@@ -77,6 +78,8 @@ void EmulatedDrive::BuildDictionary() {
   od_.Add(cia402::kQuickStopDeceleration, 0, 4,
           static_cast<uint32_t>(p_.quick_stop_decel_rad_s2 / p_.units.velocity_rad_s_per_count));
   od_.Add(cia402::kTargetVelocity, 0, 4, 0);
+  // Max motor speed, in the velocity units of 0x60FF: targets beyond it are clamped.
+  od_.Add(cia402::kMaxMotorSpeed, 0, 4, 0x7FFFFFFF);
   od_.on_write = [this](uint16_t index, uint8_t sub) {
     if (index == canopen::kProducerHeartbeat) {
       producer_.set_period_us(1000 * static_cast<int64_t>(od_.Get(index, 0)));
@@ -123,7 +126,7 @@ uint16_t EmulatedDrive::Statusword() const {
 }
 
 void EmulatedDrive::OnFrame(const CanFrame& f, int64_t now_us, std::vector<CanFrame>* out) {
-  if (f.error) return;
+  if (f.error || f.extended) return;  // CANopen uses 11-bit ids only
   if (auto nmt = canopen::ParseNmt(f)) {
     if (nmt->node != 0 && nmt->node != p_.node) return;
     switch (nmt->command) {
@@ -203,8 +206,11 @@ void EmulatedDrive::OnSync(std::vector<CanFrame>* out) {
   ++syncs_;
   if (nmt_ != NmtState::kOperational) return;
   // Cyclic synchronous velocity: the target received before SYNC takes effect now.
-  target_rad_s_ =
-      p_.units.VelocityFromCounts(static_cast<int32_t>(od_.Get(cia402::kTargetVelocity, 0)));
+  const double max_rad_s = p_.units.VelocityFromCounts(
+      static_cast<int32_t>(std::min<uint32_t>(od_.Get(cia402::kMaxMotorSpeed, 0), 0x7FFFFFFF)));
+  target_rad_s_ = std::clamp(
+      p_.units.VelocityFromCounts(static_cast<int32_t>(od_.Get(cia402::kTargetVelocity, 0))),
+      -max_rad_s, max_rad_s);
   const bool csv = od_.Get(cia402::kModesOfOperation, 0) ==
                    static_cast<uint32_t>(cia402::kModeCyclicSyncVelocity);
   if (sm_.FollowsTarget()) command_rad_s_ = csv ? target_rad_s_ : 0.0;

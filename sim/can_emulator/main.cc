@@ -16,11 +16,13 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "can_emulator/can_emulator.h"
 #include "can_emulator/plant_factory.h"
 #include "canopen/can_socket.h"
+#include "canopen/local_bus.h"
 #include "common/node.h"
 #include "motor_bridge/motor_bridge_config.h"
 
@@ -29,7 +31,8 @@ namespace {
 
 struct Flags {
   std::string config = "config/motor_bridge.yaml";
-  std::string interface;
+  std::string interface = "vcan0";
+  bool allow_real_interface = false;
   std::string plant = "first-order";
   std::string robot = "config/robot.yaml";
   std::string track;
@@ -100,19 +103,40 @@ void HandleControl(const std::string& line, int64_t now_us, CanEmulator& emu) {
   EventLog::Print(now_us, drive_ok ? arg : -1, "control " + line);
 }
 
+// The emulator's side of the bus: a local bus (local:NAME) or a SocketCAN interface.
+std::unique_ptr<canopen::FrameTransport> OpenBus(const std::string& interface) {
+  std::string local;
+  if (canopen::IsLocalBus(interface, &local)) {
+    return std::make_unique<canopen::LocalBus>(local, canopen::LocalBusRole::kDevices);
+  }
+  canopen::CanSocketOptions so;
+  so.interface = interface;
+  so.virtual_bus = true;
+  so.receive_error_frames = false;
+  return std::make_unique<canopen::CanSocket>(so);
+}
+
+// Emulated drives on a CAN controller would answer for, or collide with, a real robot's
+// drives: refused unless forced. True if refused.
+bool RefuseRealInterface(const Flags& flags) {
+  if (flags.allow_real_interface || !canopen::IsHardwareInterface(flags.interface)) return false;
+  spdlog::error(
+      "{} is a hardware CAN interface: emulated drives there would share a bus with real "
+      "ones. Use vcan0 or local:NAME, or pass --allow-real-interface if you mean it.",
+      flags.interface);
+  return true;
+}
+
 int Run(const Flags& flags) {
   motor_bridge::MotorBridgeConfig config = motor_bridge::LoadMotorBridgeConfig(flags.config);
-  if (!flags.interface.empty()) config.interface = flags.interface;
+  config.interface = flags.interface;
   std::array<DriveParams, 4> drives;
   for (int i = 0; i < 4; ++i) {
     drives[i].node = config.node_ids[i];
     drives[i].units = config.units;
   }
-  canopen::CanSocketOptions so;
-  so.interface = config.interface;
-  so.virtual_bus = true;
-  so.receive_error_frames = false;
-  canopen::CanSocket socket(so);
+  std::unique_ptr<canopen::FrameTransport> bus = OpenBus(config.interface);
+  canopen::FrameTransport& socket = *bus;
   const double dt_s = 1.0 / flags.rate_hz;
   CanEmulator emu(socket, MakePlant(flags.plant, flags.robot, flags.track, dt_s), drives);
 
@@ -187,7 +211,13 @@ int main(int argc, char** argv) {
   CLI::App app{"occ_can_emulator: four CiA 402 drives on a CAN interface"};
   app.add_option("--config", flags.config, "motor bridge config (node ids, units)")
       ->capture_default_str();
-  app.add_option("--interface", flags.interface, "CAN interface (overrides the config)");
+  app.add_option("--interface", flags.interface,
+                 "CAN interface: a vcan, or local:NAME (a bus to occ_motor_bridge --interface "
+                 "local:NAME in this network namespace); the config's interface is not used")
+      ->capture_default_str();
+  app.add_flag("--allow-real-interface", flags.allow_real_interface,
+               "\033[31mrun on a hardware CAN interface (the emulated drives would share the bus "
+               "with real ones!)\033[0m");
   app.add_option("--plant", flags.plant, "first-order | physics")->capture_default_str();
   app.add_option("--robot", flags.robot, "robot config for the physics plant")
       ->capture_default_str();
@@ -198,6 +228,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--lock-memory", flags.lock_memory, "mlockall (real-time use; not under ASan)");
   CLI11_PARSE(app, argc, argv);
+  if (occ::can_emulator::RefuseRealInterface(flags)) return 2;
   if (flags.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     spdlog::warn("mlockall failed: running with pageable memory");
   }

@@ -95,6 +95,12 @@ struct RobotConfig {
   double current_noise_a = 0.005;          // one sigma
 };
 
+// The fastest a motor can turn: its no-load speed at the supply voltage (k_e w = U). The
+// motor bridge clamps targets to it and writes it to the drives (0x6080).
+inline double MaxMotorSpeed(const RobotConfig& r) {
+  return r.controller.supply_voltage_v / r.motor.back_emf_v_s_rad;
+}
+
 // Loads and validates `path`; throws ConfigError naming file, key and value.
 RobotConfig LoadRobotConfig(const std::string& path);
 // Same, from YAML text (tests); `origin` names it in errors.

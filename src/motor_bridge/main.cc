@@ -12,10 +12,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <lcm/lcm-cpp.hpp>
 
 #include "canopen/bus_load.h"
 #include "canopen/can_socket.h"
+#include "canopen/local_bus.h"
 #include "common/config.h"
 #include "common/node.h"
 #include "common/node_flags.h"
@@ -28,6 +30,7 @@ namespace {
 
 struct Flags {
   std::string config = "config/motor_bridge.yaml";
+  std::string robot = "config/robot.yaml";
   std::string interface;
   bool virtual_bus = false;
   double rate_hz = 0.0;
@@ -78,6 +81,14 @@ void LogDriveChanges(const CanStatus& now, std::array<DriveReport, 4>* before) {
                    canopen::cia402::ToString(canopen::cia402::DecodeStatusword(d.statusword)));
     }
     if (d.emcy_count != b.emcy_count) spdlog::warn("drive {}: EMCY 0x{:04X}", i, d.emcy_code);
+    if (d.fault_latched && !b.fault_latched) {
+      spdlog::error("drive {}: faulted again after {} fault resets: left faulted", i,
+                    d.fault_resets);
+    }
+    if (d.emcy_stop != b.emcy_stop) {
+      spdlog::warn("drive {}: {}", i,
+                   d.emcy_stop ? "quick stop (EMCY policy)" : "EMCY error reset: released");
+    }
     if (d.sdo_failure != b.sdo_failure && !d.sdo_failure.empty()) {
       spdlog::error("drive {}: SDO set-up failed: {}", i, d.sdo_failure);
     }
@@ -85,14 +96,37 @@ void LogDriveChanges(const CanStatus& now, std::array<DriveReport, 4>* before) {
   }
 }
 
-int Run(const MotorBridgeConfig& config, const Flags& flags) {
+// The bridge's side of the bus: SocketCAN (configured by libsocketcan unless virtual), or
+// a local bus to occ_can_emulator (local:NAME). The kernel passes only the frames of the
+// configured drives (CAN_RAW_FILTER) and error frames.
+std::unique_ptr<canopen::FrameTransport> OpenBus(const MotorBridgeConfig& config) {
+  std::string local;
+  if (canopen::IsLocalBus(config.interface, &local)) {
+    return std::make_unique<canopen::LocalBus>(local, canopen::LocalBusRole::kMaster);
+  }
   if (!config.virtual_bus) {
     canopen::ConfigureCanInterface(config.interface, config.bitrate_bit_s, config.restart_ms);
   }
   canopen::CanSocketOptions socket_options;
   socket_options.interface = config.interface;
   socket_options.virtual_bus = config.virtual_bus;
-  canopen::CanSocket socket(socket_options);
+  socket_options.accept_ids = ReceivedIds(config);
+  return std::make_unique<canopen::CanSocket>(socket_options);
+}
+
+void LogRejects(const MotorBridge& bridge, CommandRejects* before) {
+  const CommandRejects& r = bridge.rejects();
+  if (r.total() == before->total()) return;
+  spdlog::warn(
+      "OCC_MOTOR_CMD rejected so far: {} non-finite, {} going backwards, {} too far ahead of "
+      "the newest tick",
+      r.non_finite, r.backwards, r.future);
+  *before = r;
+}
+
+int Run(const MotorBridgeConfig& config, const Flags& flags) {
+  const std::unique_ptr<canopen::FrameTransport> bus = OpenBus(config);
+  canopen::FrameTransport& socket = *bus;
   lcm::LCM lcm(ResolveLcmUrl(flags.lcm_url));
   if (!lcm.good()) throw std::runtime_error("LCM initialisation failed");
 
@@ -108,6 +142,7 @@ int Run(const MotorBridgeConfig& config, const Flags& flags) {
   const int64_t status_period_us = static_cast<int64_t>(1e6 / config.status_rate_hz);
   int64_t next_status_us = MonotonicUs();
   std::array<DriveReport, 4> reported{};
+  CommandRejects rejects_reported;
   bool was_fresh = false;
   bridge.Start(MonotonicUs());
   spdlog::info("motor bridge on {} ({}), {} Hz", config.interface,
@@ -147,6 +182,7 @@ int Run(const MotorBridgeConfig& config, const Flags& flags) {
     if (now >= next_status_us) {
       next_status_us = now + status_period_us;
       LogDriveChanges(bridge.status(), &reported);
+      LogRejects(bridge, &rejects_reported);
       health.ready = bridge.AllRunning();
       health.state = health.ready ? "running" : "starting/degraded";
       health.stale = 0;
@@ -169,7 +205,12 @@ int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"occ_motor_bridge: LCM <-> CANopen CiA 402 drives over SocketCAN"};
   app.add_option("--config", flags.config, "config file")->capture_default_str();
-  app.add_option("--interface", flags.interface, "CAN interface (overrides the config)");
+  app.add_option("--robot", flags.robot,
+                 "robot file: its motors' no-load speed is the target clamp and 0x6080")
+      ->capture_default_str();
+  app.add_option("--interface", flags.interface,
+                 "CAN interface (overrides the config); local:NAME: a bus to occ_can_emulator "
+                 "--interface local:NAME in this network namespace");
   app.add_flag("--virtual-bus", flags.virtual_bus,
                "vcan: skip bitrate, restart-ms and state calls (libsocketcan)");
   app.add_option("--rate-hz", flags.rate_hz, "CAN cycle rate (overrides the config)");
@@ -182,7 +223,7 @@ int main(int argc, char** argv) {
   occ::AddCheckFlag(app, &flags.check);
   CLI11_PARSE(app, argc, argv);
   try {
-    MotorBridgeConfig config = LoadMotorBridgeConfig(flags.config);
+    MotorBridgeConfig config = LoadMotorBridgeConfig(flags.config, flags.robot);
     if (!flags.interface.empty()) config.interface = flags.interface;
     if (flags.virtual_bus) config.virtual_bus = true;
     if (flags.rate_hz > 0.0) config.rate_hz = flags.rate_hz;

@@ -1,7 +1,10 @@
 #include "motor_bridge/motor_bridge.h"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "canopen/codec.h"
 #include "canopen/drive_profile.h"
@@ -24,6 +27,8 @@ constexpr uint32_t kCanErrBusOff = 0x00000040U;
 constexpr uint32_t kCanErrRestarted = 0x00000100U;
 // A drive that faults again right after a reset is not reset in a tight loop.
 constexpr int64_t kFaultResetIntervalUs = 200000;
+// fault_resets_per_minute counts the resets within this window.
+constexpr int64_t kFaultResetWindowUs = 60000000;
 // In the order of DrivePhase.
 constexpr std::array<const char*, 5> kDrivePhaseNames = {"booting", "configuring", "starting",
                                                          "running", "lost"};
@@ -36,6 +41,11 @@ MotorBridge::MotorBridge(const MotorBridgeConfig& config, canopen::FrameTranspor
     : config_(config),
       bus_(bus),
       producer_(config.bridge_node_id, static_cast<int64_t>(config.bridge_heartbeat_ms * 1000)) {
+  if (!(config.max_motor_speed_rad_s > 0.0) || !std::isfinite(config.max_motor_speed_rad_s)) {
+    throw std::invalid_argument(
+        "motor bridge: max_motor_speed_rad_s must be set from the robot file (--robot), got " +
+        std::to_string(config.max_motor_speed_rad_s));
+  }
   for (int i = 0; i < 4; ++i) {
     drives_[i].node = config.node_ids[i];
     drives_[i].sdo =
@@ -109,6 +119,9 @@ void MotorBridge::BeginConfigure(Drive& d, int64_t now_us) {
              static_cast<uint32_t>(config_.quick_stop_decel_rad_s2 /
                                    config_.units.velocity_rad_s_per_count),
              4);
+  s.Download(cia402::kMaxMotorSpeed, 0,
+             static_cast<uint32_t>(config_.units.VelocityToCounts(config_.max_motor_speed_rad_s)),
+             4);
   s.Download(canopen::kProducerHeartbeat, 0, static_cast<uint32_t>(config_.drive_heartbeat_ms), 2);
   s.Download(canopen::kConsumerHeartbeat, 1,
              (static_cast<uint32_t>(config_.bridge_node_id) << 16) |
@@ -122,12 +135,32 @@ void MotorBridge::BeginConfigure(Drive& d, int64_t now_us) {
 bool MotorBridge::OnCommand(const MotorCommand& cmd, int64_t now_us) {
   for (double v : cmd.velocity_rad_s) {
     if (!std::isfinite(v)) {
-      ++commands_rejected_;
+      ++rejects_.non_finite;
       return false;
     }
   }
+  // The newest tick is the reference: a command answers a tick the bridge has published.
+  const int64_t newest_us = seq_ > 0 ? tick_us_ : now_us;
+  const int64_t future_us = std::llround(config_.max_command_future_ms * 1000);
+  const int64_t future_ticks = std::llround(config_.max_command_future_ms * config_.rate_hz / 1000);
+  if (cmd.utime > newest_us + future_us || cmd.seq > seq_ - 1 + future_ticks) {
+    ++rejects_.future;
+    return false;
+  }
+  if (has_command_ && (cmd.utime < command_.utime || cmd.seq < command_.seq)) {
+    ++rejects_.backwards;
+    return false;
+  }
   command_ = cmd;
+  bool clamped = false;
+  const double max = config_.max_motor_speed_rad_s;
+  for (double& v : command_.velocity_rad_s) {
+    clamped = clamped || std::fabs(v) > max;
+    v = std::clamp(v, -max, max);
+  }
+  if (clamped) ++commands_clamped_;
   command_us_ = now_us;
+  has_command_ = true;
   return true;
 }
 
@@ -165,6 +198,10 @@ void MotorBridge::OnHeartbeat(Drive& d, NmtState s, int64_t now_us) {
         d.phase == DrivePhase::kLost) {
       ++status_.drives[IndexOf(d.node)].restarts;
     }
+    // A drive that boots has no error pending and its fault-reset budget starts over.
+    d.emcy_stop = false;
+    d.fault_latched = false;
+    d.fault_resets_us.clear();
     BeginConfigure(d, now_us);
     return;
   }
@@ -189,27 +226,32 @@ void MotorBridge::OnHeartbeat(Drive& d, NmtState s, int64_t now_us) {
   }
 }
 
+void MotorBridge::OnEmcy(Drive& d, uint16_t code) {
+  DriveReport& r = status_.drives[IndexOf(d.node)];
+  ++r.emcy_count;
+  r.emcy_code = code;
+  // 0x0000 = error reset; 0x8140 = recovered from bus-off (information).
+  d.emcy_active = code != canopen::emcy::kNoError && code != canopen::emcy::kCanBusOffRecovered;
+  d.emcy_stop =
+      d.emcy_active && EmcyActionFor(config_.emcy_policy, code) == EmcyAction::kQuickStop;
+}
+
 void MotorBridge::ProcessFrame(const CanFrame& f, int64_t now_us) {
   if (f.error) {
     OnErrorFrame(f);
     return;
   }
+  // 29-bit frames are not CANopen: their low bits must not pass for a drive's objects.
+  if (f.extended || f.rtr) return;
   const int i = IndexOf(canopen::NodeOf(f.id));
-  if (i < 0 || f.rtr) return;
+  if (i < 0) return;
   Drive& d = drives_[i];
-  DriveReport& r = status_.drives[i];
   switch (canopen::FunctionCode(f.id)) {
     case cob::kHeartbeat:
       if (auto hb = canopen::ParseHeartbeat(f)) OnHeartbeat(d, hb->state, now_us);
       break;
     case cob::kEmcy:
-      if (auto e = canopen::ParseEmcy(f)) {
-        ++r.emcy_count;
-        r.emcy_code = e->error_code;
-        // 0x0000 = error reset; 0x8140 = recovered from bus-off (information).
-        d.emcy_active = e->error_code != canopen::emcy::kNoError &&
-                        e->error_code != canopen::emcy::kCanBusOffRecovered;
-      }
+      if (auto e = canopen::ParseEmcy(f)) OnEmcy(d, e->error_code);
       break;
     case cob::kSdoTx:
       d.sdo.OnFrame(f);
@@ -277,30 +319,44 @@ void MotorBridge::Supervise(Drive& d, int64_t now_us) {
   }
   r.phase = d.phase;
   r.statusword = d.statusword;
+  r.emcy_stop = d.emcy_stop;
+  r.fault_latched = d.fault_latched;
   r.heartbeat_ok = d.heartbeat.seen() && !d.heartbeat.Lost(now_us);
+}
+
+bool MotorBridge::MayResetFault(Drive& d, int64_t now_us) {
+  if (d.fault_latched || now_us - d.last_fault_reset_us < kFaultResetIntervalUs) return false;
+  std::vector<int64_t>& t = d.fault_resets_us;
+  t.erase(std::remove_if(t.begin(), t.end(),
+                         [&](int64_t at) { return now_us - at >= kFaultResetWindowUs; }),
+          t.end());
+  if (static_cast<int>(t.size()) >= config_.fault_resets_per_minute) {
+    d.fault_latched = true;
+    return false;
+  }
+  t.push_back(now_us);
+  d.last_fault_reset_us = now_us;
+  return true;
+}
+
+uint16_t MotorBridge::Controlword(Drive& d, cia402::State state, bool fresh, int64_t now_us) {
+  const bool stop =
+      d.emcy_stop || (!fresh && config_.watchdog_action == WatchdogAction::kQuickStop);
+  if (stop &&
+      (state == cia402::State::kOperationEnabled || state == cia402::State::kQuickStopActive)) {
+    return cia402::cw::kQuickStop;
+  }
+  const uint16_t cw = cia402::NextControlword(state, !d.emcy_stop, d.controlword);
+  if (cw != cia402::cw::kFaultReset) return cw;
+  if (!MayResetFault(d, now_us)) return cia402::cw::kDisableVoltage;
+  ++status_.drives[IndexOf(d.node)].fault_resets;
+  return cw;
 }
 
 void MotorBridge::SendRpdo(Drive& d, int index, int64_t now_us) {
   const cia402::State state = cia402::DecodeStatusword(d.statusword);
   const bool fresh = CommandFresh(now_us);
-  uint16_t cw = 0;
-  if (!fresh && config_.watchdog_action == WatchdogAction::kQuickStop &&
-      (state == cia402::State::kOperationEnabled || state == cia402::State::kQuickStopActive)) {
-    cw = cia402::cw::kQuickStop;
-  } else if (state == cia402::State::kFault) {
-    const bool may_reset = now_us - d.last_fault_reset_us >= kFaultResetIntervalUs;
-    cw = cia402::NextControlword(state, true, d.controlword);
-    if (cw == cia402::cw::kFaultReset) {
-      if (may_reset) {
-        d.last_fault_reset_us = now_us;
-        ++status_.drives[index].fault_resets;
-      } else {
-        cw = cia402::cw::kDisableVoltage;
-      }
-    }
-  } else {
-    cw = cia402::NextControlword(state, true, d.controlword);
-  }
+  const uint16_t cw = Controlword(d, state, fresh, now_us);
   const bool follow = state == cia402::State::kOperationEnabled &&
                       cw == cia402::cw::kEnableOperation && fresh && command_.enable;
   const int32_t target =
@@ -337,6 +393,7 @@ MotorState MotorBridge::Tick(int64_t now_us) {
   MotorState s;
   s.utime = now_us;
   s.seq = seq_++;
+  tick_us_ = now_us;
   const bool fresh = CommandFresh(now_us);
   for (int i = 0; i < 4; ++i) {
     Drive& d = drives_[i];

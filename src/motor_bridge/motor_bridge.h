@@ -53,6 +53,16 @@ struct DriveReport {
   int64_t heartbeat_losses = 0;
   int64_t restarts = 0;  // unexpected boot-ups (after set-up had finished)
   std::string sdo_failure;
+  bool emcy_stop = false;     // quick-stopped by the EMCY policy until the error reset
+  bool fault_latched = false;  // fault resets used up: stays faulted (see config)
+};
+
+// Commands refused by OnCommand, by reason.
+struct CommandRejects {
+  int64_t non_finite = 0;
+  int64_t backwards = 0;  // utime or seq older than the newest accepted command's
+  int64_t future = 0;     // utime or seq ahead of the newest tick by more than allowed
+  int64_t total() const { return non_finite + backwards + future; }
 };
 
 struct CanStatus {
@@ -74,14 +84,19 @@ class MotorBridge {
   // Handles every waiting frame now (SDO answers, heartbeats) without a tick; call when
   // the transport is readable so that the set-up does not wait a cycle per SDO.
   void ProcessReceived(int64_t now_us);
-  // Returns false (and ignores it) for a command with non-finite speeds.
+  // Returns false (and ignores it, counted in rejects()) for a command with non-finite
+  // speeds, or whose utime or seq go backwards or lie more than max_command_future_ms
+  // ahead of the newest tick (before the first tick: of `now_us`). Speeds beyond
+  // max_motor_speed_rad_s are clamped to it (counted in commands_clamped()).
   bool OnCommand(const MotorCommand& cmd, int64_t now_us);
   // Orderly stop: quick stop to every running drive.
   void Shutdown();
 
   const CanStatus& status() const { return status_; }
   bool AllRunning() const;
-  int64_t commands_rejected() const { return commands_rejected_; }
+  int64_t commands_rejected() const { return rejects_.total(); }
+  const CommandRejects& rejects() const { return rejects_; }
+  int64_t commands_clamped() const { return commands_clamped_; }
   bool CommandFresh(int64_t now_us) const;
   int64_t last_command_us() const { return command_us_; }
 
@@ -101,10 +116,16 @@ class MotorBridge {
     uint32_t rated_current_ma = 0;
     bool fresh_tpdo = false;
     bool emcy_active = false;
+    bool emcy_stop = false;  // EMCY policy: quick stop until the error reset
+    std::vector<int64_t> fault_resets_us;  // within the last minute
+    bool fault_latched = false;
     int64_t last_fault_reset_us = INT64_MIN / 2;
   };
 
   void ProcessFrame(const canopen::CanFrame& f, int64_t now_us);
+  void OnEmcy(Drive& d, uint16_t code);
+  bool MayResetFault(Drive& d, int64_t now_us);
+  uint16_t Controlword(Drive& d, canopen::cia402::State state, bool fresh, int64_t now_us);
   void OnHeartbeat(Drive& d, canopen::NmtState s, int64_t now_us);
   void OnErrorFrame(const canopen::CanFrame& f);
   void Supervise(Drive& d, int64_t now_us);
@@ -122,9 +143,12 @@ class MotorBridge {
   std::array<Drive, 4> drives_;
   canopen::HeartbeatProducer producer_;
   MotorCommand command_;
-  int64_t command_us_ = INT64_MIN / 2;
-  int64_t commands_rejected_ = 0;
-  int64_t seq_ = 0;
+  int64_t command_us_ = INT64_MIN / 2;  // arrival of the newest accepted command
+  bool has_command_ = false;
+  CommandRejects rejects_;
+  int64_t commands_clamped_ = 0;
+  int64_t seq_ = 0;                      // of the next tick
+  int64_t tick_us_ = INT64_MIN / 2;      // utime of the newest tick
   int64_t next_status_us_ = 0;
   bool bus_off_ = false;
   CanStatus status_;

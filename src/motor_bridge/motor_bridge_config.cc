@@ -1,12 +1,55 @@
 #include "motor_bridge/motor_bridge_config.h"
 
+#include <cctype>
 #include <set>
 
+#include "canopen/frame.h"
 #include "common/config.h"
+#include "common/robot_config.h"
 
 namespace occ::motor_bridge {
 
+EmcyAction EmcyActionFor(const std::vector<EmcyRule>& policy, uint16_t code) {
+  for (const EmcyRule& r : policy) {
+    if (r.Matches(code)) return r.action;
+  }
+  return EmcyAction::kQuickStop;
+}
+
+std::optional<EmcyRule> ParseEmcyPattern(const std::string& pattern, EmcyAction action) {
+  std::string digits = pattern;
+  if (digits.rfind("0x", 0) == 0 || digits.rfind("0X", 0) == 0) digits = digits.substr(2);
+  if (digits.size() != 4) return std::nullopt;
+  EmcyRule r;
+  r.action = action;
+  r.mask = 0;
+  for (char ch : digits) {
+    r.code = static_cast<uint16_t>(r.code << 4);
+    r.mask = static_cast<uint16_t>(r.mask << 4);
+    if (ch == 'x' || ch == 'X') continue;
+    if (!std::isxdigit(static_cast<unsigned char>(ch))) return std::nullopt;
+    r.code |= static_cast<uint16_t>(std::stoi(std::string(1, ch), nullptr, 16));
+    r.mask |= 0xF;
+  }
+  return r;
+}
+
 namespace {
+
+std::vector<EmcyRule> ParseEmcyPolicy(const ConfigReader& r) {
+  std::vector<EmcyRule> policy;
+  if (!r.Has("emcy_policy")) return policy;
+  for (const ConfigReader& rule : r.Children("emcy_policy")) {
+    const std::string code = rule.GetString("code");
+    const std::string action = rule.GetEnum("action", {"quick_stop", "report"}, "quick_stop");
+    const auto parsed = ParseEmcyPattern(
+        code, action == "report" ? EmcyAction::kReport : EmcyAction::kQuickStop);
+    if (!parsed) rule.Fail("code", "'" + code + "' is not four hex digits or x, e.g. 0x4xxx");
+    policy.push_back(*parsed);
+    rule.Finish();
+  }
+  return policy;
+}
 
 MotorBridgeConfig Parse(const ConfigReader& r) {
   MotorBridgeConfig c;
@@ -57,6 +100,11 @@ MotorBridgeConfig Parse(const ConfigReader& r) {
   c.max_bus_load_percent =
       r.GetDouble("max_bus_load_percent", c.max_bus_load_percent, Range::Closed(1, 100));
   c.status_rate_hz = r.GetDouble("status_rate_hz", c.status_rate_hz, Range::Closed(0.1, 100));
+  c.max_command_future_ms =
+      r.GetDouble("max_command_future_ms", c.max_command_future_ms, Range::Closed(1, 10000));
+  c.emcy_policy = ParseEmcyPolicy(r);
+  c.fault_resets_per_minute = static_cast<int>(
+      r.GetInt("fault_resets_per_minute", c.fault_resets_per_minute, 0, 60));
   if (r.HasChild("units")) {
     ConfigReader u = r.Child("units");
     c.units.velocity_rad_s_per_count = u.GetDouble(
@@ -77,8 +125,25 @@ MotorBridgeConfig LoadMotorBridgeConfig(const std::string& path) {
   return Parse(ConfigReader::FromFile(path));
 }
 
+MotorBridgeConfig LoadMotorBridgeConfig(const std::string& path, const std::string& robot_path) {
+  MotorBridgeConfig c = LoadMotorBridgeConfig(path);
+  c.max_motor_speed_rad_s = MaxMotorSpeed(LoadRobotConfig(robot_path));
+  return c;
+}
+
 MotorBridgeConfig ParseMotorBridgeConfig(const std::string& yaml, const std::string& origin) {
   return Parse(ConfigReader::FromString(yaml, origin));
+}
+
+std::vector<uint32_t> ReceivedIds(const MotorBridgeConfig& c) {
+  namespace cob = canopen::cob;
+  std::vector<uint32_t> ids;
+  for (uint8_t n : c.node_ids) {
+    for (uint32_t code : {cob::kEmcy, cob::kTpdo1, cob::kTpdo2, cob::kSdoTx, cob::kHeartbeat}) {
+      ids.push_back(code + n);
+    }
+  }
+  return ids;
 }
 
 std::vector<canopen::CyclicFrame> CyclicFrames(const MotorBridgeConfig& c) {

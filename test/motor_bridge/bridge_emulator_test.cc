@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "can_emulator/can_emulator.h"
 #include "canopen/codec.h"
@@ -12,6 +13,7 @@
 #include "canopen/pdo.h"
 #include "common/motor_status.h"
 #include "motor_bridge/motor_bridge.h"
+#include "motor_bridge/motor_bridge_config.h"
 #include "rig.h"
 
 namespace occ::motor_bridge {
@@ -289,6 +291,188 @@ TEST(MotorBridgeBus, NonFiniteCommandIsRejected) {
   EXPECT_FALSE(rig.bridge.OnCommand(c, 0));
   EXPECT_EQ(rig.bridge.commands_rejected(), 1);
   EXPECT_FALSE(rig.bridge.CommandFresh(0));
+}
+
+// The robot file's no-load speed bounds every target, in the bridge and in the drives
+// (0x6080, written at set-up).
+TEST(MotorBridgeGuards, TargetsAreClampedToTheMaxMotorSpeed) {
+  Rig rig;
+  const double max = rig.config.max_motor_speed_rad_s;
+  ASSERT_NEAR(max, 12.0 / 0.0134, 1e-6);
+  rig.Command({3 * max, -3 * max, max / 2, 0.0});
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.Step();
+  EXPECT_NEAR(rig.emu.drive(0).TargetRadS(), max, 1e-3);
+  EXPECT_NEAR(rig.emu.drive(1).TargetRadS(), -max, 1e-3);
+  EXPECT_NEAR(rig.emu.drive(2).TargetRadS(), max / 2, 1e-3);
+  EXPECT_GT(rig.bridge.commands_clamped(), 0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(rig.emu.drive(i).od().Get(cia402::kMaxMotorSpeed, 0),
+              static_cast<uint32_t>(rig.config.units.VelocityToCounts(max)))
+        << "drive " << i;
+  }
+}
+
+TEST(MotorBridgeGuards, ConfigWithoutMaxMotorSpeedIsRefused) {
+  canopen::MemoryBus bus;
+  auto end = bus.Attach();
+  EXPECT_THROW(MotorBridge(MotorBridgeConfig{}, *end), std::invalid_argument);
+}
+
+// A forged far-future utime or seq is refused and counted, and the real stream goes on:
+// the bridge never waits for a time that does not come.
+TEST(MotorBridgeGuards, CommandsFromTheFutureOrGoingBackwardsAreRejected) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.command.reset();
+  const MotorState tick = rig.Step();
+  MotorCommand c;
+  c.velocity_rad_s = kSpeeds;
+  c.enable = true;
+  c.utime = tick.utime;
+  c.seq = tick.seq;
+  EXPECT_TRUE(rig.bridge.OnCommand(c, rig.now_us));
+  MotorCommand forged = c;
+  forged.utime = tick.utime + 101000;  // 101 ms ahead of the newest tick
+  EXPECT_FALSE(rig.bridge.OnCommand(forged, rig.now_us));
+  forged = c;
+  forged.utime = INT64_MAX / 2;
+  EXPECT_FALSE(rig.bridge.OnCommand(forged, rig.now_us));
+  forged = c;
+  forged.seq = tick.seq + 1000000;
+  EXPECT_FALSE(rig.bridge.OnCommand(forged, rig.now_us));
+  EXPECT_EQ(rig.bridge.rejects().future, 3);
+  forged = c;
+  forged.utime = tick.utime - 2000;
+  EXPECT_FALSE(rig.bridge.OnCommand(forged, rig.now_us));
+  forged = c;
+  forged.seq = tick.seq - 1;
+  EXPECT_FALSE(rig.bridge.OnCommand(forged, rig.now_us));
+  EXPECT_EQ(rig.bridge.rejects().backwards, 2);
+  EXPECT_TRUE(rig.bridge.OnCommand(c, rig.now_us));  // a repeat of the newest is fine
+  // The next real commands are taken as ever.
+  for (int k = 0; k < 20; ++k) {
+    const MotorState s = rig.Step();
+    c.utime = s.utime;
+    c.seq = s.seq;
+    ASSERT_TRUE(rig.bridge.OnCommand(c, rig.now_us)) << "tick " << k;
+  }
+  EXPECT_TRUE(rig.AllEnabled(rig.Step()));
+  EXPECT_EQ(rig.bridge.commands_rejected(), 5);
+}
+
+// 0x00000181 as a 29-bit id has the low bits of drive 1's TPDO1: it must not be read as one.
+TEST(MotorBridgeGuards, ExtendedIdFramesNeverAliasADrivesObjects) {
+  Rig rig;
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  for (uint32_t id : {0x181u, 0x701u, 0x081u}) {
+    CanFrame f;
+    f.id = id;
+    f.extended = true;
+    f.dlc = 8;
+    f.data = {0x08, 0x00, 0x05, 0x00, 0x00, 0x00, 0x00, 0x00};  // statusword Fault; boot-up
+    rig.tool_end->Send(f);
+  }
+  const MotorState s = rig.Step();
+  EXPECT_TRUE(rig.AllEnabled(s));
+  EXPECT_EQ(rig.bridge.status().drives[0].emcy_count, 0);
+  EXPECT_EQ(rig.bridge.status().drives[0].restarts, 0);
+  EXPECT_FALSE(s.status[0] & ms::kFault);
+}
+
+CanFrame EmcyFrom(uint8_t node, uint16_t code) {
+  canopen::Emcy e;
+  e.node = node;
+  e.error_code = code;
+  return canopen::MakeEmcy(e);
+}
+
+MotorBridgeConfig WithShippedEmcyPolicy() {
+  MotorBridgeConfig c = LoadMotorBridgeConfig("config/motor_bridge.yaml");
+  EXPECT_FALSE(c.emcy_policy.empty());
+  return c;
+}
+
+// An EMCY the policy names quick_stop stops its drive (the others run on, the drivetrain
+// then holds the robot) until the drive's error reset; a reported one only shows.
+TEST(MotorBridgeEmcyPolicy, QuickStopCodeStopsTheDriveUntilItsErrorReset) {
+  Rig rig(WithShippedEmcyPolicy());
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.tool_end->Send(EmcyFrom(rig.config.node_ids[2], 0x4210));  // device temperature
+  ASSERT_GE(rig.RunUntil([](const MotorState& s) { return (s.status[2] & ms::kQuickStop) != 0; },
+                         20),
+            0);
+  EXPECT_TRUE(rig.bridge.status().drives[2].emcy_stop);
+  EXPECT_TRUE(rig.last.status[2] & ms::kEmcy);
+  EXPECT_FALSE(ms::Usable(rig.last.status[2]));
+  EXPECT_TRUE(ms::Usable(rig.last.status[0]));
+  rig.RunUntil([](const MotorState&) { return false; }, 200);
+  EXPECT_EQ(rig.emu.drive(2).TargetRadS(), 0.0);
+  EXPECT_FALSE(rig.AllEnabled(rig.last)) << "released without an error reset";
+  rig.tool_end->Send(EmcyFrom(rig.config.node_ids[2], canopen::emcy::kNoError));
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 100), 0);
+  EXPECT_FALSE(rig.bridge.status().drives[2].emcy_stop);
+}
+
+TEST(MotorBridgeEmcyPolicy, ReportedCodeLeavesTheDriveRunning) {
+  Rig rig(WithShippedEmcyPolicy());
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.tool_end->Send(EmcyFrom(rig.config.node_ids[1], 0x8120));  // CAN error passive
+  rig.RunUntil([](const MotorState&) { return false; }, 100);
+  EXPECT_TRUE(rig.AllEnabled(rig.last));
+  EXPECT_TRUE(rig.last.status[1] & ms::kEmcy);
+  EXPECT_EQ(rig.bridge.status().drives[1].emcy_code, 0x8120);
+  EXPECT_FALSE(rig.bridge.status().drives[1].emcy_stop);
+}
+
+TEST(MotorBridgeEmcyPolicy, PatternsAndFirstMatchWin) {
+  std::vector<EmcyRule> policy = {*ParseEmcyPattern("0x4210", EmcyAction::kReport),
+                                  *ParseEmcyPattern("0x4xxx", EmcyAction::kQuickStop),
+                                  *ParseEmcyPattern("81xX", EmcyAction::kReport)};
+  EXPECT_EQ(EmcyActionFor(policy, 0x4210), EmcyAction::kReport);
+  EXPECT_EQ(EmcyActionFor(policy, 0x4310), EmcyAction::kQuickStop);
+  EXPECT_EQ(EmcyActionFor(policy, 0x8130), EmcyAction::kReport);
+  EXPECT_EQ(EmcyActionFor(policy, 0x2310), EmcyAction::kQuickStop);  // no rule: quick stop
+  EXPECT_FALSE(ParseEmcyPattern("0x42", EmcyAction::kReport));
+  EXPECT_FALSE(ParseEmcyPattern("0x42g0", EmcyAction::kReport));
+}
+
+// Three fault resets a minute (config), then the drive stays faulted and says so.
+TEST(MotorBridgeSupervision, FaultResetsAreLimitedPerMinuteThenTheDriveStaysFaulted) {
+  Rig rig;
+  ASSERT_EQ(rig.config.fault_resets_per_minute, 3);
+  rig.Command(kSpeeds);
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  for (int k = 0; k < 3; ++k) {
+    rig.emu.InjectFault(3, canopen::emcy::kOverCurrent);
+    ASSERT_GE(rig.RunUntil([](const MotorState& s) { return (s.status[3] & ms::kFault) != 0; }, 20),
+              0);
+    ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0)
+        << "reset " << k + 1;
+  }
+  EXPECT_EQ(rig.bridge.status().drives[3].fault_resets, 3);
+  rig.emu.InjectFault(3, canopen::emcy::kOverCurrent);
+  rig.RunUntil([](const MotorState&) { return false; }, 2000);
+  EXPECT_TRUE(rig.last.status[3] & ms::kFault);
+  EXPECT_TRUE(rig.bridge.status().drives[3].fault_latched);
+  EXPECT_EQ(rig.bridge.status().drives[3].fault_resets, 3);
+  EXPECT_TRUE(ms::Usable(rig.last.status[0]));  // the others are not touched
+}
+
+TEST(MotorBridgeConfig, ReceivedIdsAreTheDrivesObjectsOnly) {
+  MotorBridgeConfig c;
+  const std::vector<uint32_t> ids = ReceivedIds(c);
+  EXPECT_EQ(ids.size(), 20u);
+  for (uint32_t want : {0x081u, 0x181u, 0x281u, 0x581u, 0x701u, 0x704u, 0x584u}) {
+    EXPECT_NE(std::find(ids.begin(), ids.end(), want), ids.end()) << std::hex << want;
+  }
+  for (uint32_t other : {0x000u, 0x080u, 0x201u, 0x601u, 0x77Fu, 0x185u}) {
+    EXPECT_EQ(std::find(ids.begin(), ids.end(), other), ids.end()) << std::hex << other;
+  }
 }
 
 }  // namespace

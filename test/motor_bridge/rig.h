@@ -9,6 +9,7 @@
 #include "can_emulator/can_emulator.h"
 #include "canopen/memory_bus.h"
 #include "common/motor_status.h"
+#include "common/robot_config.h"
 #include "motor_bridge/motor_bridge.h"
 
 namespace occ::motor_bridge::testing {
@@ -26,9 +27,15 @@ inline std::array<DriveParams, 4> DrivesFor(const MotorBridgeConfig& c) {
   return p;
 }
 
+// The bridge's speed limit as the robot file gives it (occ_motor_bridge --robot).
+inline MotorBridgeConfig WithRobotLimit(MotorBridgeConfig c) {
+  if (c.max_motor_speed_rad_s == 0.0) c.max_motor_speed_rad_s = MaxMotorSpeed(RobotConfig{});
+  return c;
+}
+
 struct Rig {
   explicit Rig(MotorBridgeConfig c = {}, std::unique_ptr<can_emulator::MotorPlant> plant = nullptr)
-      : config(c),
+      : config(WithRobotLimit(c)),
         bridge_end(bus.Attach()),
         emu_end(bus.Attach()),
         tool_end(bus.Attach()),
