@@ -4,9 +4,13 @@
 name: robot
 lcm_url: udpm://239.255.76.67:7667?ttl=1
 record: true
+vars:
+  # The drives' bus: can0 on the robot; local:NAME drives occ_can_emulator --interface
+  # local:NAME instead (the graph tests, a bench without a CAN adapter).
+  CAN_INTERFACE: can0
 nodes:
   - name: motor_bridge
-    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml
+    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml --interface ${CAN_INTERFACE}
     host: robot
     restart: always
     required: true  # its failure stops the graph: the drives' heartbeat then stops them

@@ -32,3 +32,12 @@ add_test(NAME launcher_checks_every_graph
                  ${PROJECT_SOURCE_DIR}/config/graphs)
 set_tests_properties(launcher_checks_every_graph PROPERTIES LABELS integration TIMEOUT 120
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The robot graph and the base station on two hosts, the real motor bridge driving emulated
+# drives: a 0.2 m drive, then every node killed five times while driving (timing-bound:
+# respawn <= 500 ms, stop <= 100 ms); it runs alone.
+add_test(NAME robot_graph_on_two_hosts_survives_kills
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_graph_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(robot_graph_on_two_hosts_survives_kills
+                     PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,311 @@
+"""The robot's own graphs on two hosts, with emulated drives, killed node by node.
+
+Run by robot_graph_test.sh, which makes the two network namespaces (BASE, ROBOT) joined by
+a veth pair. On ROBOT: occ_can_emulator (four CiA 402 drives, the physics plant on a flat
+plate) on the local bus "local:BUS", and occ_launch config/graphs/robot.yaml with
+CAN_INTERFACE=local:BUS, so the real motor bridge drives the emulated drives. On BASE:
+occ_launch config/graphs/base_station.yaml with TELEOP=mission.
+
+  1. straight_0p2m: the robot drives 0.2 m and stops. Checked: distance within 1 %, and
+     each motor's measured speed within 1 % of its command over the steady part.
+  2. drive_on: while the robot drives, each node is killed with SIGKILL in turn, five
+     rounds. Per kill: respawn time (kill -> the launcher's "started pid"), stop time (kill
+     -> every drive below 5 rad/s, from the emulator's EVENT lines) and resume time (-> every
+     drive above 10 rad/s again). Checked: respawn <= 500 ms; stop <= 100 ms for every node
+     whose death stops the motor commands or the bus (all but teleop, whose loss planar
+     control ramps out over its teleop timeout, by design); driving resumes after each.
+
+Times are CLOCK_MONOTONIC here and in the emulator. Prints one line per kill, a table of
+medians, and "ASSERT <name> PASS|FAIL: <measured, bound>" per check; exit 0 iff all pass.
+Usage: robot_graph_test.py BUILD_DIR TMP BASE_NS ROBOT_NS BUS
+"""
+import math
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
+import occlog  # noqa: E402
+
+ROUNDS = 5
+RESPAWN_BOUND_S = 0.5
+STOP_BOUND_S = 0.1
+RESUME_LIMIT_S = 10.0
+ROBOT_NODES = ["motor_bridge", "drivetrain", "feedforward", "feedback"]
+BASE_NODES = ["planar_control", "teleop"]
+# Losing teleop is not losing commands: planar control ramps to zero after its timeout.
+RAMPS_OUT = {"teleop"}
+
+
+def now():
+    return time.monotonic()
+
+
+class Output:
+    """A process's output file, read as it grows."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.offset = 0
+        self.lines = []
+
+    def poll(self):
+        if not self.path.exists():
+            return []
+        with open(self.path, "rb") as f:
+            f.seek(self.offset)
+            data = f.read()
+        end = data.rfind(b"\n") + 1
+        self.offset += end
+        new = data[:end].decode(errors="replace").splitlines()
+        self.lines += new
+        return new
+
+    def wait_for(self, text, timeout_s, since=0):
+        """Monotonic time at which a line containing `text` (after line `since`) was seen."""
+        deadline = now() + timeout_s
+        while now() < deadline:
+            self.poll()
+            for line in self.lines[since:]:
+                if text in line:
+                    return now(), line
+            time.sleep(0.002)
+        return None, None
+
+
+class Emulator:
+    """EVENT <us> <drive> <what> lines of occ_can_emulator."""
+
+    def __init__(self, path):
+        self.out = Output(path)
+
+    def events(self):
+        self.out.poll()
+        for line in self.out.lines:
+            parts = line.split()
+            if len(parts) >= 4 and parts[0] == "EVENT":
+                yield int(parts[1]) / 1e6, int(parts[2]), " ".join(parts[3:])
+
+    def all_reach(self, what, after_s):
+        """When every drive last reached `what` (stopped/moving) after `after_s`, or None."""
+        first = {}
+        for t, drive, event in self.events():
+            if t >= after_s and event == what and drive not in first:
+                first[drive] = t
+        return max(first.values()) if len(first) == 4 else None
+
+    def moving(self):
+        state = {}
+        for _, drive, event in self.events():
+            if event in ("moving", "stopped"):
+                state[drive] = event
+        return len(state) == 4 and all(v == "moving" for v in state.values())
+
+
+def node_pid(launcher_out, name, after_line=0):
+    for line in reversed(launcher_out.lines[after_line:]):
+        if f"] {name}: started pid " in line:
+            return int(line.split("started pid ")[1].split()[0])
+    return None
+
+
+def drive_check(build, log, checks):
+    """Phase 1 from the robot's recording: distance and speed following."""
+    import yaml
+
+    robot = yaml.safe_load(open("config/robot.yaml"))
+    r = robot["geometry"]["wheel_radius_m"]
+    gear = robot["gear_ratio"]
+    sign = robot["motor_sign"]
+    states, cmds = [], {}
+    for _, channel, msg in occlog.read_log(log, build, channels={"OCC_MOTOR_STATE", "OCC_MOTOR_CMD"}):
+        if channel == "OCC_MOTOR_STATE":
+            states.append((msg.utime, list(msg.position_rad), list(msg.velocity_rad_s)))
+        else:
+            cmds[msg.seq] = (msg.utime, list(msg.velocity_rad_s), msg.enable)
+    if not states:
+        checks.append(("drive.recorded", False, "no OCC_MOTOR_STATE in " + str(log)))
+        return
+    start = [p for p in states[0][1]]
+    end = [p for p in states[-1][1]]
+    dist = [(end[i] - start[i]) * sign[i] / gear * r for i in range(4)]
+    d = statistics.mean(dist)
+    checks.append(("drive.distance", abs(d - 0.2) <= 0.002,
+                   f"{1e3 * d:.2f} mm (wheels {', '.join(f'{1e3 * x:.2f}' for x in dist)}), "
+                   f"bound 200 mm +- 1 %"))
+    # The steady part: the commands at their plateau (within 0.1 % of their largest value).
+    peak = max(abs(c[1][0]) for c in cmds.values())
+    steady = sorted(s for s, c in cmds.items() if abs(abs(c[1][0]) - peak) <= 1e-3 * peak)
+    if len(steady) < 100:
+        checks.append(("drive.steady", False, f"only {len(steady)} ticks at the plateau"))
+        return
+    lo, hi = cmds[steady[0]][0] + 500000, cmds[steady[-1]][0]  # 0.5 s to settle
+    measured = [[v[i] for u, _, v in states if lo <= u <= hi] for i in range(4)]
+    commanded = [[c[1][i] for c in cmds.values() if lo <= c[0] <= hi] for i in range(4)]
+    worst = 0.0
+    for i in range(4):
+        m, c = statistics.mean(measured[i]), statistics.mean(commanded[i])
+        worst = max(worst, abs(m - c) / abs(c))
+    n = len(measured[0])
+    checks.append(("drive.speeds", n > 50 and worst <= 0.01,
+                   f"worst motor {100 * worst:.3f} % off its command over {n} ticks, bound 1 %"))
+
+
+def kill_round(name, out, emu, results):
+    """Kills `name`; returns a dict of its times (None where it did not happen)."""
+    out.poll()
+    mark = len(out.lines)
+    pid = node_pid(out, name)
+    if pid is None:
+        return {"node": name, "error": "no pid"}
+    t_kill = now()
+    subprocess.run(["kill", "-KILL", str(pid)], check=False)
+    t_started, _ = out.wait_for(f"] {name}: started pid ", 5.0, since=mark)
+    t_ready, _ = out.wait_for(f"] {name}: ready after ", 10.0, since=mark)
+    res = {"node": name, "respawn": t_started and t_started - t_kill,
+           "ready": t_ready and t_ready - t_kill}
+    deadline = t_kill + RESUME_LIMIT_S
+    stop = resume = None
+    while now() < deadline:
+        time.sleep(0.02)
+        if stop is None:
+            stop = emu.all_reach("stopped", t_kill)
+        if stop is not None:
+            resume = emu.all_reach("moving", stop)
+            if resume is not None:
+                break
+    res["stop"] = stop and stop - t_kill
+    res["resume"] = resume and resume - t_kill
+    results.append(res)
+    fmt = lambda v: "  -   " if v is None else f"{1e3 * v:6.0f}"  # noqa: E731
+    print(f"kill {name:15s} respawn {fmt(res['respawn'])} ms  ready {fmt(res['ready'])} ms  "
+          f"stopped {fmt(res['stop'])} ms  moving again {fmt(res['resume'])} ms", flush=True)
+    # Let it run steadily before the next kill (the next node's stop must be its own).
+    time.sleep(0.5)
+    return res
+
+
+def main():
+    build, tmp, base_ns, robot_ns, bus = sys.argv[1:6]
+    tmp = Path(tmp)
+    binary = Path(build) / "bin"
+    checks = []
+    procs = []
+
+    def spawn(ns, argv, log):
+        f = open(tmp / log, "wb")
+        p = subprocess.Popen(["ip", "netns", "exec", ns] + argv, stdout=f, stderr=subprocess.STDOUT)
+        procs.append(p)
+        return p
+
+    spawn(robot_ns, [str(binary / "occ_can_emulator"), "--interface", f"local:{bus}",
+                     "--plant", "physics", "--robot", "config/robot.yaml"], "emu.log")
+    emu = Emulator(tmp / "emu.log")
+    robot = spawn(robot_ns, [str(binary / "occ_launch"), "config/graphs/robot.yaml",
+                             "--set", f"CAN_INTERFACE=local:{bus}", "--status-interval-s", "0",
+                             "--run-dir", str(tmp / "robot")], "robot.out")
+    robot_out = Output(tmp / "robot.out")
+    t, _ = robot_out.wait_for("motor_bridge: ready after", 30.0)
+    checks.append(("robot.ready", t is not None, "the motor bridge reports all drives enabled"))
+
+    def base(mission, run):
+        p = spawn(base_ns, [str(binary / "occ_launch"), "config/graphs/base_station.yaml",
+                            "--set", "TELEOP=mission", "--set", f"MISSION={mission}",
+                            "--status-interval-s", "0", "--no-record",
+                            "--run-dir", str(tmp / run)], run + ".out")
+        return p, Output(tmp / (run + ".out"))
+
+    try:
+        if t is not None:
+            # Phase 1: 0.2 m and stop; the first mission's teleop exit ends it.
+            b, b_out = base("config/missions/straight_0p2m.yaml", "base1")
+            t_end, _ = b_out.wait_for("] teleop: exited with status", 30.0)
+            (tmp / "first_drive_end").write_text(str(int(time.time() * 1e6)))
+            b.terminate()
+            b.wait(timeout=10)
+            checks.append(("drive.mission_ran", t_end is not None, "straight_0p2m played"))
+            time.sleep(0.5)
+            # Phase 2: kills while driving on.
+            b, b_out = base("config/missions/drive_on.yaml", "base2")
+            deadline = now() + 20
+            while now() < deadline and not emu.moving():
+                time.sleep(0.05)
+            checks.append(("kill.driving", emu.moving(), "all four drives moving before the kills"))
+            results = []
+            for _ in range(ROUNDS):
+                for name in ROBOT_NODES + BASE_NODES:
+                    kill_round(name, robot_out if name in ROBOT_NODES else b_out, emu, results)
+            judge(results, checks)
+            b.terminate()
+            b.wait(timeout=10)
+    finally:
+        robot.terminate()
+        try:
+            robot.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            robot.kill()
+        for p in procs:
+            if p.poll() is None:
+                p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                p.kill()
+    if (tmp / "robot" / "run.lcmlog").exists():
+        # Phase 1 is the part of the recording before the first kill; the log has it all,
+        # so the check takes the first mission's window from the commands' plateau.
+        drive_check(build, split_first_drive(build, tmp), checks)
+    failed = 0
+    for name, ok, detail in checks:
+        print(f"ASSERT {name} {'PASS' if ok else 'FAIL'}: {detail}")
+        failed += not ok
+    return 1 if failed else 0
+
+
+def split_first_drive(build, tmp):
+    """The recording up to the end of the first mission, as its own log."""
+    import lcm
+
+    src = lcm.EventLog(str(tmp / "robot" / "run.lcmlog"), "r")
+    dst = lcm.EventLog(str(tmp / "first_drive.lcmlog"), "w", overwrite=True)
+    marks = (tmp / "first_drive_end").read_text().split() if (tmp / "first_drive_end").exists() else []
+    end_us = int(marks[0]) if marks else None
+    for e in src:
+        if end_us is not None and e.timestamp > end_us:
+            break
+        dst.write_event(e.timestamp, e.channel, e.data)
+    dst.close()
+    return tmp / "first_drive.lcmlog"
+
+
+def judge(results, checks):
+    print("\nnode             kills  respawn ms (median, max)  stopped ms (median, max)  "
+          "moving again ms (median)")
+    for name in ROBOT_NODES + BASE_NODES:
+        rs = [r for r in results if r["node"] == name]
+        def col(key):
+            v = [r.get(key) for r in rs]
+            ok = [x for x in v if x is not None]
+            return v, ok
+        rv, rok = col("respawn")
+        sv, sok = col("stop")
+        mv, mok = col("resume")
+        med = lambda xs: 1e3 * statistics.median(xs) if xs else math.nan  # noqa: E731
+        mx = lambda xs: 1e3 * max(xs) if xs else math.nan  # noqa: E731
+        print(f"{name:16s} {len(rs):5d}  {med(rok):10.0f} {mx(rok):8.0f}      "
+              f"{med(sok):10.0f} {mx(sok):8.0f}        {med(mok):10.0f}")
+        checks.append((f"kill.{name}.respawn", len(rok) == len(rs) == ROUNDS and
+                       max(rok) <= RESPAWN_BOUND_S,
+                       f"max {mx(rok):.0f} ms over {len(rok)} of {len(rs)} kills, bound 500 ms"))
+        if name not in RAMPS_OUT:
+            checks.append((f"kill.{name}.stop", len(sok) == len(rs) and max(sok) <= STOP_BOUND_S,
+                           f"max {mx(sok):.0f} ms over {len(sok)} of {len(rs)} kills, bound 100 ms"))
+        checks.append((f"kill.{name}.resume", len(mok) == len(rs),
+                       f"driving again after {len(mok)} of {len(rs)} kills, median {med(mok):.0f} ms"))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
