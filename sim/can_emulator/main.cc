@@ -168,9 +168,11 @@ int Run(const Flags& flags) {
     const int64_t now = MonotonicUs();
     // The plant catches up with real time in dt_s steps before any frame is answered,
     // so a TPDO carries the motor as it is at the SYNC.
+    // Motion events carry the time of the plant step they happened in, not of the wake-up.
     for (int k = 0; plant_us + dt_us <= now && k < 100; ++k) {
       emu.StepPlant(dt_s);
       plant_us += dt_us;
+      events.Update(plant_us, emu);
     }
     if (plant_us + 100 * dt_us < now) plant_us = now;  // stalled: do not race to catch up
     if (fds[1].revents & POLLIN) {

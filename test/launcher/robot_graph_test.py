@@ -6,14 +6,16 @@ plate) on the local bus "local:BUS", and occ_launch config/graphs/robot.yaml wit
 CAN_INTERFACE=local:BUS, so the real motor bridge drives the emulated drives. On BASE:
 occ_launch config/graphs/base_station.yaml with TELEOP=mission.
 
-  1. straight_0p2m: the robot drives 0.2 m and stops. Checked: distance within 1 %, and
+  1. straight_0p2m: the robot drives 0.2 m at 20 mm/s and stops. Checked: distance within 1 %, and
      each motor's measured speed within 1 % of its command over the steady part.
-  2. drive_on: while the robot drives, each node is killed with SIGKILL in turn, five
+  2. drive_on: while the robot drives at 20 mm/s, each node is killed with SIGKILL in turn, five
      rounds. Per kill: respawn time (kill -> the launcher's "started pid"), stop time (kill
      -> every drive below 5 rad/s, from the emulator's EVENT lines) and resume time (-> every
      drive above 10 rad/s again). Checked: respawn <= 500 ms; stop <= 100 ms for every node
-     whose death stops the motor commands or the bus (all but teleop, whose loss planar
-     control ramps out over its teleop timeout, by design); driving resumes after each.
+     whose death stops the motor commands or the bus (all but teleop: a lost teleop link is
+     ramped out by planar control, by design); driving resumes after each. The stop is a
+     standstill (< 5 rad/s motor, 0.6 mm/s rim): the command to stop plus the drives'
+     braking of the robot's physics.
 
 Times are CLOCK_MONOTONIC here and in the emulator. Prints one line per kill, a table of
 medians, and "ASSERT <name> PASS|FAIL: <measured, bound>" per check; exit 0 iff all pass.
@@ -76,31 +78,37 @@ class Output:
 
 
 class Emulator:
-    """EVENT <us> <drive> <what> lines of occ_can_emulator."""
+    """EVENT <us> <drive> <what> lines of occ_can_emulator, parsed as they come."""
 
     def __init__(self, path):
         self.out = Output(path)
+        self.events = []  # (seconds, drive, what), in order
 
-    def events(self):
-        self.out.poll()
-        for line in self.out.lines:
+    def poll(self):
+        for line in self.out.poll():
             parts = line.split()
             if len(parts) >= 4 and parts[0] == "EVENT":
-                yield int(parts[1]) / 1e6, int(parts[2]), " ".join(parts[3:])
+                self.events.append((int(parts[1]) / 1e6, int(parts[2]), " ".join(parts[3:])))
 
     def all_reach(self, what, after_s):
-        """When every drive last reached `what` (stopped/moving) after `after_s`, or None."""
+        """When every drive first reached `what` (stopped/moving) after `after_s`, or None."""
+        self.poll()
         first = {}
-        for t, drive, event in self.events():
-            if t >= after_s and event == what and drive not in first:
-                first[drive] = t
+        for t, drive, event in reversed(self.events):
+            if t < after_s:
+                break
+            if event == what:
+                first[drive] = t  # reversed: the earliest one wins
         return max(first.values()) if len(first) == 4 else None
 
     def moving(self):
+        self.poll()
         state = {}
-        for _, drive, event in self.events():
-            if event in ("moving", "stopped"):
+        for _, drive, event in reversed(self.events):
+            if event in ("moving", "stopped") and drive not in state:
                 state[drive] = event
+            if len(state) == 4:
+                break
         return len(state) == 4 and all(v == "moving" for v in state.values())
 
 
@@ -120,10 +128,10 @@ def drive_check(build, log, checks):
     gear = robot["gear_ratio"]
     sign = robot["motor_sign"]
     states, cmds = [], {}
-    for _, channel, msg in occlog.read_log(log, build, channels={"OCC_MOTOR_STATE", "OCC_MOTOR_CMD"}):
+    for channel, _, msg in occlog.read_log(log, build, channels={"OCC_MOTOR_STATE", "OCC_MOTOR_CMD"}):
         if channel == "OCC_MOTOR_STATE":
             states.append((msg.utime, list(msg.position_rad), list(msg.velocity_rad_s)))
-        else:
+        elif channel == "OCC_MOTOR_CMD":
             cmds[msg.seq] = (msg.utime, list(msg.velocity_rad_s), msg.enable)
     if not states:
         checks.append(("drive.recorded", False, "no OCC_MOTOR_STATE in " + str(log)))
@@ -180,10 +188,11 @@ def kill_round(name, out, emu, results):
     res["resume"] = resume and resume - t_kill
     results.append(res)
     fmt = lambda v: "  -   " if v is None else f"{1e3 * v:6.0f}"  # noqa: E731
-    print(f"kill {name:15s} respawn {fmt(res['respawn'])} ms  ready {fmt(res['ready'])} ms  "
+    print(f"kill at {t_kill:.3f} s {name:15s} respawn {fmt(res['respawn'])} ms  ready {fmt(res['ready'])} ms  "
           f"stopped {fmt(res['stop'])} ms  moving again {fmt(res['resume'])} ms", flush=True)
-    # Let it run steadily before the next kill (the next node's stop must be its own).
-    time.sleep(0.5)
+    # Let it run steadily before the next kill (the next node's stop must be its own); a
+    # round then lasts longer than max_restart_delay_s (5 s), so each restart is a first.
+    time.sleep(1.0)
     return res
 
 
@@ -200,8 +209,14 @@ def main():
         procs.append(p)
         return p
 
-    spawn(robot_ns, [str(binary / "occ_can_emulator"), "--interface", f"local:{bus}",
-                     "--plant", "physics", "--robot", "config/robot.yaml"], "emu.log")
+    # The emulated drives stand for hardware with processors of their own: real-time
+    # priority where the machine allows it, so that a busy host does not stall them.
+    rt = ["chrt", "-f", "40"] if subprocess.run(["chrt", "-f", "40", "true"]).returncode == 0 else []
+    spawn(robot_ns, rt + [str(binary / "occ_can_emulator"), "--interface", f"local:{bus}",
+                     "--plant", "physics", "--robot", "config/robot.yaml",
+                     # A drive checks its heartbeat consumer every millisecond, not at the
+                     # VM-friendly 100 Hz default.
+                     "--timer-hz", "1000"], "emu.log")
     emu = Emulator(tmp / "emu.log")
     robot = spawn(robot_ns, [str(binary / "occ_launch"), "config/graphs/robot.yaml",
                              "--set", f"CAN_INTERFACE=local:{bus}", "--status-interval-s", "0",

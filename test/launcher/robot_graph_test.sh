@@ -4,7 +4,7 @@
 # multicast routed over the veth, LCM ttl=1), the real motor bridge driving emulated CiA 402
 # drives over a local bus in the robot's namespace. robot_graph_test.py drives, kills and
 # judges. Needs root.
-# Usage: test/launcher/robot_graph_test.sh [BUILD_DIR]
+# Usage: test/launcher/robot_graph_test.sh [BUILD_DIR]   (OCC_KEEP_TMP=1 keeps the run's files)
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build/default}
@@ -15,7 +15,7 @@ cleanup() {
     ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null
     ip netns del "$ns" 2>/dev/null
   done
-  rm -rf "$tmp"
+  if [ -n "${OCC_KEEP_TMP:-}" ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
 set -e

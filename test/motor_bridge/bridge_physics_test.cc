@@ -47,5 +47,27 @@ TEST(MotorBridgePhysics, DrivesStopWithin100msWhenTheBridgeDies) {
   EXPECT_LE(ms_stop, 100.0);
 }
 
+// Commands stop (the drivetrain died): the watchdog zeroes the targets after watchdog_ms
+// and the drives brake the robot, from the thesis' drive speed, 20 mm/s (176 rad/s).
+TEST(MotorBridgePhysics, DrivesStopWithin100msWhenCommandsStop) {
+  Rig rig({}, Physics());
+  const double w = 0.02 / 0.03 * 264.0;
+  rig.Command({w, -w, -w, w});
+  ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
+  rig.RunUntil([](const MotorState&) { return false; }, 1000);
+  for (int i = 0; i < 4; ++i) ASSERT_NEAR(std::fabs(rig.last.velocity_rad_s[i]), w, 0.02 * w) << i;
+  rig.command.reset();
+  const double ms_stop = rig.RunUntil(
+      [&](const MotorState&) {
+        for (int i = 0; i < 4; ++i) {
+          if (std::fabs(rig.emu.plant().Read(i).velocity_rad_s) > 5.0) return false;
+        }
+        return true;
+      },
+      300);
+  ASSERT_GE(ms_stop, 0);
+  EXPECT_LE(ms_stop, 100.0);
+}
+
 }  // namespace
 }  // namespace occ::motor_bridge
