@@ -101,8 +101,8 @@ CanFrame FromKernel(const can_frame& k) {
   f.error = (k.can_id & CAN_ERR_FLAG) != 0;
   f.rtr = (k.can_id & CAN_RTR_FLAG) != 0;
   f.extended = !f.error && (k.can_id & CAN_EFF_FLAG) != 0;
-  f.id = f.error ? (k.can_id & CAN_ERR_MASK)
-                 : (k.can_id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK));
+  f.id =
+      f.error ? (k.can_id & CAN_ERR_MASK) : (k.can_id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK));
   f.dlc = k.can_dlc > 8 ? 8 : k.can_dlc;
   std::memcpy(f.data.data(), k.data, f.dlc);
   return f;

@@ -51,9 +51,9 @@ LocalBus::LocalBus(const std::string& bus, LocalBusRole role) {
       ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), len) != 0) {
     const int err = errno;
     ::close(fd_);
-    throw std::system_error(err, std::generic_category(),
-                            what + "bind @" + own_ +
-                                (err == EADDRINUSE ? " (another process holds this side)" : ""));
+    throw std::system_error(
+        err, std::generic_category(),
+        what + "bind @" + own_ + (err == EADDRINUSE ? " (another process holds this side)" : ""));
   }
   Connect();
 }
@@ -86,8 +86,8 @@ std::optional<CanFrame> LocalBus::Receive() {
     can_frame k{};
     sockaddr_un from{};
     socklen_t from_len = sizeof from;
-    const ssize_t n = ::recvfrom(fd_, &k, sizeof k, MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+    const ssize_t n =
+        ::recvfrom(fd_, &k, sizeof k, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) return std::nullopt;
     const size_t name_len = from_len - offsetof(sockaddr_un, sun_path);
     const bool from_peer = name_len == peer_.size() + 1 && from.sun_path[0] == '\0' &&

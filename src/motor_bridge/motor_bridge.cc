@@ -1,7 +1,7 @@
 #include "motor_bridge/motor_bridge.h"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -232,8 +232,7 @@ void MotorBridge::OnEmcy(Drive& d, uint16_t code) {
   r.emcy_code = code;
   // 0x0000 = error reset; 0x8140 = recovered from bus-off (information).
   d.emcy_active = code != canopen::emcy::kNoError && code != canopen::emcy::kCanBusOffRecovered;
-  d.emcy_stop =
-      d.emcy_active && EmcyActionFor(config_.emcy_policy, code) == EmcyAction::kQuickStop;
+  d.emcy_stop = d.emcy_active && EmcyActionFor(config_.emcy_policy, code) == EmcyAction::kQuickStop;
 }
 
 void MotorBridge::ProcessFrame(const CanFrame& f, int64_t now_us) {

@@ -53,7 +53,7 @@ struct DriveReport {
   int64_t heartbeat_losses = 0;
   int64_t restarts = 0;  // unexpected boot-ups (after set-up had finished)
   std::string sdo_failure;
-  bool emcy_stop = false;     // quick-stopped by the EMCY policy until the error reset
+  bool emcy_stop = false;      // quick-stopped by the EMCY policy until the error reset
   bool fault_latched = false;  // fault resets used up: stays faulted (see config)
 };
 
@@ -116,7 +116,7 @@ class MotorBridge {
     uint32_t rated_current_ma = 0;
     bool fresh_tpdo = false;
     bool emcy_active = false;
-    bool emcy_stop = false;  // EMCY policy: quick stop until the error reset
+    bool emcy_stop = false;                // EMCY policy: quick stop until the error reset
     std::vector<int64_t> fault_resets_us;  // within the last minute
     bool fault_latched = false;
     int64_t last_fault_reset_us = INT64_MIN / 2;
@@ -147,8 +147,8 @@ class MotorBridge {
   bool has_command_ = false;
   CommandRejects rejects_;
   int64_t commands_clamped_ = 0;
-  int64_t seq_ = 0;                      // of the next tick
-  int64_t tick_us_ = INT64_MIN / 2;      // utime of the newest tick
+  int64_t seq_ = 0;                  // of the next tick
+  int64_t tick_us_ = INT64_MIN / 2;  // utime of the newest tick
   int64_t next_status_us_ = 0;
   bool bus_off_ = false;
   CanStatus status_;

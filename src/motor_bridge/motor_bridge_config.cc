@@ -42,8 +42,8 @@ std::vector<EmcyRule> ParseEmcyPolicy(const ConfigReader& r) {
   for (const ConfigReader& rule : r.Children("emcy_policy")) {
     const std::string code = rule.GetString("code");
     const std::string action = rule.GetEnum("action", {"quick_stop", "report"}, "quick_stop");
-    const auto parsed = ParseEmcyPattern(
-        code, action == "report" ? EmcyAction::kReport : EmcyAction::kQuickStop);
+    const auto parsed =
+        ParseEmcyPattern(code, action == "report" ? EmcyAction::kReport : EmcyAction::kQuickStop);
     if (!parsed) rule.Fail("code", "'" + code + "' is not four hex digits or x, e.g. 0x4xxx");
     policy.push_back(*parsed);
     rule.Finish();
@@ -103,8 +103,8 @@ MotorBridgeConfig Parse(const ConfigReader& r) {
   c.max_command_future_ms =
       r.GetDouble("max_command_future_ms", c.max_command_future_ms, Range::Closed(1, 10000));
   c.emcy_policy = ParseEmcyPolicy(r);
-  c.fault_resets_per_minute = static_cast<int>(
-      r.GetInt("fault_resets_per_minute", c.fault_resets_per_minute, 0, 60));
+  c.fault_resets_per_minute =
+      static_cast<int>(r.GetInt("fault_resets_per_minute", c.fault_resets_per_minute, 0, 60));
   if (r.HasChild("units")) {
     ConfigReader u = r.Child("units");
     c.units.velocity_rad_s_per_count = u.GetDouble(

@@ -45,7 +45,8 @@ TEST(LocalBus, FramesCrossBothWaysInOrderWithTheirFlags) {
   const std::string name = BusName("order");
   LocalBus master(name, LocalBusRole::kMaster);
   LocalBus devices(name, LocalBusRole::kDevices);
-  for (uint8_t k = 0; k < 200; ++k) ASSERT_EQ(master.Send(Frame(0x200 + k % 4, k)), SendResult::kOk);
+  for (uint8_t k = 0; k < 200; ++k)
+    ASSERT_EQ(master.Send(Frame(0x200 + k % 4, k)), SendResult::kOk);
   for (uint8_t k = 0; k < 200; ++k) {
     const auto f = devices.Receive();
     ASSERT_TRUE(f) << "frame " << int(k);

@@ -402,9 +402,8 @@ TEST(MotorBridgeEmcyPolicy, QuickStopCodeStopsTheDriveUntilItsErrorReset) {
   rig.Command(kSpeeds);
   ASSERT_GE(rig.RunUntil([&](const MotorState& s) { return rig.AllEnabled(s); }, 500), 0);
   rig.tool_end->Send(EmcyFrom(rig.config.node_ids[2], 0x4210));  // device temperature
-  ASSERT_GE(rig.RunUntil([](const MotorState& s) { return (s.status[2] & ms::kQuickStop) != 0; },
-                         20),
-            0);
+  ASSERT_GE(
+      rig.RunUntil([](const MotorState& s) { return (s.status[2] & ms::kQuickStop) != 0; }, 20), 0);
   EXPECT_TRUE(rig.bridge.status().drives[2].emcy_stop);
   EXPECT_TRUE(rig.last.status[2] & ms::kEmcy);
   EXPECT_FALSE(ms::Usable(rig.last.status[2]));
