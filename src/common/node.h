@@ -44,13 +44,13 @@ std::string ResolveLcmUrl(const std::string& flag);
 bool InPrivateNetwork();
 
 // Queue capacity of control-channel subscriptions (docs/DESIGN.md §3/§4). LCM drops a message
-// that arrives while its subscription's queue is full, so with 1 a node that falls behind
-// handles the one message that waited and loses what came meanwhile: it never works
-// through a backlog of old ticks. A replay (tools/replay.py) has no back-pressure: its
-// log player sends a burst after any stall, so its nodes run with a deep queue
-// (--lcm-queue) and handle every input; the depth does not change what a node computes
-// from the messages it handles.
-inline constexpr int kControlQueue = 1;
+// that arrives while its subscription's queue is full (the newest, not the oldest), so a
+// queue of 1 lost 5-20 % of the ticks of the realtime robot graph on a busy 2-core machine
+// whenever two came between two wake-ups of a stage. Every tick matters to the joins
+// (common/tick_join.h), which handle a backlog in order in microseconds; 16 ticks (32 ms
+// at 500 Hz) absorb a stall, and the stages' own age checks catch what is too old. A replay
+// (tools/replay.py) has no back-pressure and raises it further (--lcm-queue).
+inline constexpr int kControlQueue = 16;
 
 // Subscribes `handler` to `channel` with an explicit queue capacity.
 template <class Msg>

@@ -1,6 +1,6 @@
 // occ_motor_bridge: LCM <-> CANopen CiA 402 for the four wheel drives.
 //
-//   OCC_MOTOR_CMD (motor_cmd_t, queue 1) --> MotorBridge --> SYNC + RPDO x4 on CAN
+//   OCC_MOTOR_CMD (motor_cmd_t, queue 16) --> MotorBridge --> SYNC + RPDO x4 on CAN
 //   CAN TPDO x8, heartbeats, EMCY, errors --> MotorBridge --> OCC_MOTOR_STATE every tick
 //                                                          --> OCC_CAN_STATUS, OCC_HEALTH at 10 Hz
 // The CAN cycle (timerfd at rate_hz) is the clock of the whole cascade.
@@ -12,8 +12,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <memory>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 
 #include "canopen/bus_load.h"
 #include "canopen/can_socket.h"

@@ -45,6 +45,9 @@ def now():
     return time.monotonic()
 
 
+WALL = time.time() - time.monotonic()  # the recordings are stamped with the wall clock
+
+
 class Output:
     """A process's output file, read as it grows."""
 
@@ -173,7 +176,7 @@ def kill_round(name, out, emu, results):
     t_started, _ = out.wait_for(f"] {name}: started pid ", 5.0, since=mark)
     t_ready, _ = out.wait_for(f"] {name}: ready after ", 10.0, since=mark)
     res = {"node": name, "respawn": t_started and t_started - t_kill,
-           "ready": t_ready and t_ready - t_kill}
+           "ready": t_ready and t_ready - t_kill, "ready_wall": t_ready and t_ready + WALL}
     deadline = t_kill + RESUME_LIMIT_S
     stop = resume = None
     while now() < deadline:
@@ -232,6 +235,7 @@ def main():
                             "--run-dir", str(tmp / run)], run + ".out")
         return p, Output(tmp / (run + ".out"))
 
+    kills = []
     try:
         if t is not None:
             # Phase 1: 0.2 m and stop; the first mission's teleop exit ends it.
@@ -253,6 +257,7 @@ def main():
                 for name in ROBOT_NODES + BASE_NODES:
                     kill_round(name, robot_out if name in ROBOT_NODES else b_out, emu, results)
             judge(results, checks)
+            kills = results
             b.terminate()
             b.wait(timeout=10)
     finally:
@@ -273,6 +278,8 @@ def main():
         # Phase 1 is the part of the recording before the first kill; the log has it all,
         # so the check takes the first mission's window from the commands' plateau.
         drive_check(build, split_first_drive(build, tmp), checks)
+    if kills and (tmp / "robot" / "control.lcmlog").exists():
+        epoch_check(build, tmp / "robot" / "control.lcmlog", kills, checks)
     failed = 0
     for name, ok, detail in checks:
         print(f"ASSERT {name} {'PASS' if ok else 'FAIL'}: {detail}")
@@ -294,6 +301,41 @@ def split_first_drive(build, tmp):
         dst.write_event(e.timestamp, e.channel, e.data)
     dst.close()
     return tmp / "first_drive.lcmlog"
+
+
+def epoch_check(build, log, kills, checks):
+    """After a respawned bridge (its seq starts again from 0) or drivetrain, every stage
+    answers the new ticks: the fraction of motor ticks from 0.1 s to 0.6 s after the node
+    is ready (the next kill comes later) that have a feedforward and a feedback set-point
+    of the same seq, recorded within 50 ms of the tick."""
+    windows = [(k["node"], k["ready_wall"] + 0.1, k["ready_wall"] + 0.6) for k in kills
+               if k["node"] in ("motor_bridge", "drivetrain") and k.get("ready_wall")]
+    ticks = {w: {} for w in windows}
+    answers = {w: {"OCC_WHEEL_FF": {}, "OCC_WHEEL_FB": {}} for w in windows}
+    channels = {"OCC_MOTOR_STATE", "OCC_WHEEL_FF", "OCC_WHEEL_FB"}
+    for channel, stamp_us, msg in occlog.read_log(log, build, channels=channels):
+        t = stamp_us / 1e6
+        for w in windows:
+            if w[1] - 0.05 <= t <= w[2] + 0.05:
+                if channel == "OCC_MOTOR_STATE" and w[1] <= t <= w[2]:
+                    ticks[w][msg.seq] = t
+                elif channel != "OCC_MOTOR_STATE":
+                    answers[w][channel][msg.seq] = t
+    for node in ("motor_bridge", "drivetrain"):
+        fractions, first_seqs = [], []
+        for w in windows:
+            if w[0] != node:
+                continue
+            tk = ticks[w]
+            ok = sum(1 for seq, t in tk.items()
+                     if all(abs(answers[w][ch].get(seq, -1e9) - t) <= 0.05 for ch in answers[w]))
+            fractions.append(ok / len(tk) if tk else 0.0)
+            first_seqs.append(min(tk) if tk else -1)
+        worst = min(fractions) if fractions else 0.0
+        checks.append((f"epoch.{node}", len(fractions) == ROUNDS and worst >= 0.95,
+                       f"after each respawn, {100 * worst:.1f} % or more of the motor ticks of "
+                       f"the next 0.5 s answered by feedforward and feedback (first tick seqs "
+                       f"{first_seqs}), bound 95 %"))
 
 
 def judge(results, checks):

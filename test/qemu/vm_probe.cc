@@ -362,7 +362,7 @@ int main(int argc, char** argv) {
   const int32_t resets_before = p.can().fault_resets[1];
   p.Control("fault 1 0x2310");
   t = p.RunUntil([&] { return p.Bit(1, ms::kFault) && p.Bit(1, ms::kEmcy); }, 500);
-  // The fault may come and go between two motor states the probe sees (queue 1); the
+  // The fault may come and go between two motor states the probe sees; the
   // bridge's counters in OCC_CAN_STATUS keep it.
   auto counted_now = [&] {
     return p.can().emcy_count[1] >= emcy_before + 2 &&  // fault + error reset
