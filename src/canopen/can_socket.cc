@@ -216,10 +216,10 @@ bool CanSocket::RestartBus() {
   return can_do_restart(options_.interface.c_str()) == 0;
 }
 
-bool IsHardwareInterface(const std::string& interface) {
+bool IsHardwareInterface(const std::string& interface, const std::string& sysfs_net) {
   if (interface.empty() || interface.find('/') != std::string::npos) return false;
   struct stat st {};
-  return ::stat(("/sys/class/net/" + interface + "/device").c_str(), &st) == 0;
+  return ::stat((sysfs_net + "/" + interface + "/device").c_str(), &st) == 0;
 }
 
 void ConfigureCanInterface(const std::string& interface, uint32_t bitrate, uint32_t restart_ms) {

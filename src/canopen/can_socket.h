@@ -56,8 +56,10 @@ class CanSocket : public FrameTransport {
 
 // True if `interface` is backed by hardware (it has a device in sysfs: a CAN controller
 // or USB adapter), false for vcan, vxcan and names that do not exist. Emulators refuse
-// hardware: frames they send there would reach a real robot's drives.
-bool IsHardwareInterface(const std::string& interface);
+// hardware: frames they send there would reach a real robot's drives. `sysfs_net` is
+// where the kernel lists interfaces (tests give a folder of their own).
+bool IsHardwareInterface(const std::string& interface,
+                         const std::string& sysfs_net = "/sys/class/net");
 
 // Sets bitrate and restart-ms (interface stopped, configured, started again) with
 // libsocketcan. Throws std::runtime_error naming the call that failed. Not for vcan.

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -39,6 +41,25 @@ TEST(LocalBus, InterfaceNamesSelectIt) {
   EXPECT_FALSE(IsHardwareInterface("local:robot"));
   EXPECT_FALSE(IsHardwareInterface("occnosuchcan0"));
   EXPECT_FALSE(IsHardwareInterface("lo"));  // a virtual device
+}
+
+// An interface is hardware when sysfs gives it a device (can0 on a USB adapter), virtual
+// otherwise (vcan0): a fake sysfs tree of both.
+TEST(CanInterface, HardwareIsTheOneWithADevice) {
+  char dir[] = "/tmp/occ-sysfs-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string root = dir;
+  ASSERT_EQ(::mkdir((root + "/can0").c_str(), 0755), 0);
+  ASSERT_EQ(::mkdir((root + "/can0/device").c_str(), 0755), 0);
+  ASSERT_EQ(::mkdir((root + "/vcan0").c_str(), 0755), 0);
+  EXPECT_TRUE(IsHardwareInterface("can0", root));
+  EXPECT_FALSE(IsHardwareInterface("vcan0", root));
+  EXPECT_FALSE(IsHardwareInterface("can1", root));
+  EXPECT_FALSE(IsHardwareInterface("../" + root.substr(root.rfind('/') + 1) + "/can0", root));
+  ::rmdir((root + "/can0/device").c_str());
+  ::rmdir((root + "/can0").c_str());
+  ::rmdir((root + "/vcan0").c_str());
+  ::rmdir(dir);
 }
 
 TEST(LocalBus, FramesCrossBothWaysInOrderWithTheirFlags) {
