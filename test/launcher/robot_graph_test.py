@@ -22,6 +22,7 @@ medians, and "ASSERT <name> PASS|FAIL: <measured, bound>" per check; exit 0 iff 
 Usage: robot_graph_test.py BUILD_DIR TMP BASE_NS ROBOT_NS BUS
 """
 import math
+import os
 import statistics
 import subprocess
 import sys
@@ -46,6 +47,29 @@ def now():
 
 
 WALL = time.time() - time.monotonic()  # the recordings are stamped with the wall clock
+REPORT = []  # what say() printed, for the results file
+
+
+def say(line):
+    print(line, flush=True)
+    REPORT.append(line)
+
+
+def write_results(path):
+    """docs/results/robot_graph.md: this run's figures, as printed."""
+    import platform
+
+    text = ["# The robot graph on two hosts, killed node by node", "",
+            "Printed by `OCC_ROBOT_GRAPH_RESULTS=docs/results/robot_graph.md "
+            "test/launcher/robot_graph_test.sh` (ctest `robot_graph_on_two_hosts_survives_kills`; "
+            "what it runs and checks: its docstring, docs/DESIGN.md §5). Times in ms from the "
+            "SIGKILL: respawn = the launcher's \"started pid\", ready = its \"ready after\", "
+            "stopped = every motor below 5 rad/s (0.6 mm/s at the rim), moving again = every "
+            "motor above 10 rad/s. Teleop's loss is ramped out by planar control, not a stop of "
+            "the commands, so its stop has no bound.", "",
+            f"Machine: {platform.machine()}, {os.cpu_count()} cores, "
+            f"{time.strftime('%Y-%m-%d')}.", "", "```"] + REPORT + ["```", ""]
+    Path(path).write_text("\n".join(text))
 
 
 class Output:
@@ -191,8 +215,8 @@ def kill_round(name, out, emu, results):
     res["resume"] = resume and resume - t_kill
     results.append(res)
     fmt = lambda v: "  -   " if v is None else f"{1e3 * v:6.0f}"  # noqa: E731
-    print(f"kill at {t_kill:.3f} s {name:15s} respawn {fmt(res['respawn'])} ms  ready {fmt(res['ready'])} ms  "
-          f"stopped {fmt(res['stop'])} ms  moving again {fmt(res['resume'])} ms", flush=True)
+    say(f"kill {name:15s} respawn {fmt(res['respawn'])} ms  ready {fmt(res['ready'])} ms  "
+        f"stopped {fmt(res['stop'])} ms  moving again {fmt(res['resume'])} ms")
     # Let it run steadily before the next kill (the next node's stop must be its own); a
     # round then lasts longer than max_restart_delay_s (5 s), so each restart is a first.
     time.sleep(1.0)
@@ -282,8 +306,10 @@ def main():
         epoch_check(build, tmp / "robot" / "control.lcmlog", kills, checks)
     failed = 0
     for name, ok, detail in checks:
-        print(f"ASSERT {name} {'PASS' if ok else 'FAIL'}: {detail}")
+        say(f"ASSERT {name} {'PASS' if ok else 'FAIL'}: {detail}")
         failed += not ok
+    if os.environ.get("OCC_ROBOT_GRAPH_RESULTS"):
+        write_results(os.environ["OCC_ROBOT_GRAPH_RESULTS"])
     return 1 if failed else 0
 
 
@@ -339,7 +365,7 @@ def epoch_check(build, log, kills, checks):
 
 
 def judge(results, checks):
-    print("\nnode             kills  respawn ms (median, max)  stopped ms (median, max)  "
+    say("\nnode             kills  respawn ms (median, max)  stopped ms (median, max)  "
           "moving again ms (median)")
     for name in ROBOT_NODES + BASE_NODES:
         rs = [r for r in results if r["node"] == name]
@@ -352,7 +378,7 @@ def judge(results, checks):
         mv, mok = col("resume")
         med = lambda xs: 1e3 * statistics.median(xs) if xs else math.nan  # noqa: E731
         mx = lambda xs: 1e3 * max(xs) if xs else math.nan  # noqa: E731
-        print(f"{name:16s} {len(rs):5d}  {med(rok):10.0f} {mx(rok):8.0f}      "
+        say(f"{name:16s} {len(rs):5d}  {med(rok):10.0f} {mx(rok):8.0f}      "
               f"{med(sok):10.0f} {mx(sok):8.0f}        {med(mok):10.0f}")
         checks.append((f"kill.{name}.respawn", len(rok) == len(rs) == ROUNDS and
                        max(rok) <= RESPAWN_BOUND_S,
