@@ -1,11 +1,36 @@
 // Time between a stream's messages, from their own utimes (never the wall clock): the one
-// dt policy of every stage.
+// dt policy of every stage, and the one bound on how far a message's time may be off the
+// newest tick.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
 
 namespace occ {
+
+// How far [us, tick clock] a message's time may be off the newest tick. One forged time
+// must not wedge a node that keeps the newest one:
+//   - a set-point or command more than this ahead of the newest tick answers no tick that
+//     exists: it is rejected and counted (taken, every real one after it would be "not
+//     newer");
+//   - a tick more than this behind the newest starts a new epoch: the tick source
+//     restarted (a respawned simulator counts from 0 again), or the newest tick was forged
+//     far in the future. The node follows the real stream again instead of refusing it
+//     until its time catches up.
+// 100 ms: many ticks at any rate the cascade runs at, and far below any forged "future".
+inline constexpr int64_t kMaxFutureUs = 100000;
+
+// True if `utime` lies more than kMaxFutureUs ahead of the newest tick (< 0: none yet).
+inline bool InFarFuture(int64_t utime, int64_t newest_tick_utime) {
+  return newest_tick_utime >= 0 && utime > newest_tick_utime &&
+         utime - newest_tick_utime > kMaxFutureUs;
+}
+
+// True if a tick at `utime` starts a new epoch: it lies more than kMaxFutureUs behind the
+// newest tick (< 0: none yet).
+inline bool StartsNewEpoch(int64_t utime, int64_t newest_tick_utime) {
+  return newest_tick_utime >= 0 && utime < newest_tick_utime - kMaxFutureUs;
+}
 
 class TickClock {
  public:
