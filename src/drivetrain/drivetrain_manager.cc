@@ -54,28 +54,58 @@ MotorCommand DrivetrainManager::ZeroCommand(int64_t utime, int64_t seq) const {
   return c;
 }
 
+void DrivetrainManager::ResetShapers() {
+  for (SetpointShaper& s : shapers_) s.Reset(0.0);
+}
+
 TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
   TickResult r;
   r.wheel = MotorToWheel(m, model_);
   r.invalid_wheels =
       static_cast<int>(std::count(r.wheel.valid.begin(), r.wheel.valid.end(), false));
+  if (StartsNewEpoch(m.utime, last_tick_utime_)) NewEpoch(&r);
+  CheckSetpointAge(m, &r);
+  return r;
+}
+
+// The set-point times of the old epoch mean nothing in the new one (kept, they would make
+// every real set-point "not newer" or the newest tick "stale" for good): start as at
+// start-up, holding until a set-point comes, from rest.
+void DrivetrainManager::NewEpoch(TickResult* r) {
+  r->new_epoch = true;
+  if (!holding_) r->event = HoldEvent::kEntered;
+  holding_ = true;
+  ResetShapers();
+  setpoint_clock_.Restart();
+  last_setpoint_utime_ = -1;
+  first_tick_utime_ = -1;
+  last_tick_utime_ = -1;
+}
+
+void DrivetrainManager::CheckSetpointAge(const MotorState& m, TickResult* r) {
   if (first_tick_utime_ < 0) first_tick_utime_ = m.utime;
   last_tick_utime_ = std::max(last_tick_utime_, m.utime);
+  // A set-point taken before the first tick could not be judged then: one far ahead of
+  // the first tick is forgotten.
+  if (InFarFuture(last_setpoint_utime_, last_tick_utime_)) last_setpoint_utime_ = -1;
   const int64_t reference = last_setpoint_utime_ >= 0 ? last_setpoint_utime_ : first_tick_utime_;
-  r.setpoint_age_s = static_cast<double>(m.utime - reference) / 1e6;
-  if (m.utime - reference > TimeoutUs()) {
-    if (!holding_) r.event = HoldEvent::kEntered;
-    holding_ = true;
-    for (SetpointShaper& s : shapers_) s.Reset(0.0);
-    r.hold_command = ZeroCommand(m.utime, m.seq);
-  }
-  return r;
+  r->setpoint_age_s = static_cast<double>(m.utime - reference) / 1e6;
+  if (m.utime - reference <= TimeoutUs()) return;
+  if (!holding_) r->event = HoldEvent::kEntered;
+  holding_ = true;
+  ResetShapers();
+  r->hold_command = ZeroCommand(m.utime, m.seq);
 }
 
 SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoints& sp) {
   SetpointResult r;
-  if (!Finite(sp) || (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_)) return r;
-  if (last_tick_utime_ >= 0 && last_tick_utime_ - sp.utime > TimeoutUs()) {
+  if (!Finite(sp)) return r;
+  if (InFarFuture(sp.utime, last_tick_utime_)) {
+    r.future = true;
+    return r;
+  }
+  if (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_) return r;
+  if (last_tick_utime_ >= 0 && sp.utime < last_tick_utime_ - TimeoutUs()) {
     r.stale = true;
     return r;
   }

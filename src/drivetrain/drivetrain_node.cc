@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <string>
 
+#include "common/tick_clock.h"
 #include "drivetrain/drivetrain_lcm.h"
 
 namespace occ::drivetrain {
@@ -56,6 +58,7 @@ void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
     counters_.dropped += msg.seq - last_tick_seq_ - 1;  // ticks lost before they came here
   }
   last_tick_seq_ = msg.seq;
+  const int64_t newest_utime = manager_.newest_tick_utime();
   const TickResult r = manager_.OnMotorState(FromLcm(msg));
   const occ::wheel_state_t wheel = ToLcm(r.wheel);
   lcm_.publish(channel::kWheelState, &wheel);
@@ -74,7 +77,11 @@ void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
     const occ::motor_cmd_t cmd = ToLcm(*r.hold_command);
     lcm_.publish(channel::kMotorCmd, &cmd);
   }
-  LogHold(r.event, r.setpoint_age_s, msg.seq);
+  if (r.new_epoch) {
+    LogNewEpoch(msg, newest_utime);
+  } else {
+    LogHold(r.event, r.setpoint_age_s, msg.seq);
+  }
   counters_.state = manager_.holding() ? "hold" : "running";
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
@@ -90,9 +97,8 @@ void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {
     }
     int64_t suppressed = 0;
     if (reject_log_.Allow(&suppressed)) {
-      spdlog::warn("drivetrain: {} set-point seq {} on {} ignored ({} more suppressed)",
-                   r.stale ? "stale" : "non-finite or out-of-order", msg.seq, setpoint_channel_,
-                   suppressed);
+      spdlog::warn("drivetrain: set-point seq {} on {} ignored: {} ({} more suppressed)", msg.seq,
+                   setpoint_channel_, RefusalReason(r), suppressed);
     }
     return;
   }
@@ -100,6 +106,15 @@ void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {
   lcm_.publish(channel::kMotorCmd, &cmd);
   LogHold(r.event, 0.0, msg.seq);
   counters_.state = manager_.holding() ? "hold" : "running";
+}
+
+std::string DrivetrainNode::RefusalReason(const SetpointResult& r) const {
+  if (r.stale) return "stale";
+  if (r.future) {
+    return "more than " + std::to_string(kMaxFutureUs / 1000) + " ms ahead of the newest tick (" +
+           std::to_string(manager_.newest_tick_utime()) + " us)";
+  }
+  return "non-finite or out-of-order";
 }
 
 void DrivetrainNode::LogHold(HoldEvent event, double age_s, int64_t seq) {
@@ -111,6 +126,17 @@ void DrivetrainNode::LogHold(HoldEvent event, double age_s, int64_t seq) {
   } else if (event == HoldEvent::kLeft) {
     spdlog::info("drivetrain: hold released by set-point seq {} on {}", seq, setpoint_channel_);
   }
+}
+
+void DrivetrainNode::LogNewEpoch(const occ::motor_state_t& msg, int64_t newest_utime) {
+  ++new_epochs_;
+  int64_t suppressed = 0;
+  if (!epoch_log_.Allow(&suppressed)) return;
+  spdlog::warn(
+      "drivetrain: tick {} at {} us is more than {} ms behind the newest tick ({} us): the tick "
+      "source restarted, or that tick was forged. New epoch: set-points of the old one "
+      "forgotten, holding until a set-point comes ({} more suppressed)",
+      msg.seq, msg.utime, kMaxFutureUs / 1000, newest_utime, suppressed);
 }
 
 }  // namespace occ::drivetrain

@@ -37,11 +37,15 @@ class DrivetrainNode : public StageNode {
   // Monotonic time at which OnWall() must run next, or -1 if no tick waits.
   int64_t deadline_us() const override { return join_.deadline_us(); }
   size_t waiting() const { return join_.waiting(); }
+  // New tick epochs (a tick far behind the newest: drivetrain_manager.h), each also logged.
+  int64_t new_epochs() const { return new_epochs_; }
 
  private:
   void HandleTick(const occ::motor_state_t& msg);
   void HandleSetpoint(const occ::wheel_speeds_t& msg);
+  std::string RefusalReason(const SetpointResult& r) const;
   void LogHold(HoldEvent event, double age_s, int64_t seq);
+  void LogNewEpoch(const occ::motor_state_t& msg, int64_t newest_utime);
 
   lcm::LCM& lcm_;
   DrivetrainManager manager_;
@@ -49,8 +53,10 @@ class DrivetrainNode : public StageNode {
   HealthCounters counters_;
   TickJoin<occ::motor_state_t> join_;
   int64_t last_tick_seq_ = -1;  // newest tick handled
+  int64_t new_epochs_ = 0;
   Throttle invalid_log_;
   Throttle reject_log_;
+  Throttle epoch_log_;
 };
 
 }  // namespace occ::drivetrain

@@ -1,4 +1,5 @@
-// Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering.
+// Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering, forged
+// far-future times.
 #include "drivetrain/drivetrain_manager.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/tick_clock.h"
 
 namespace occ::drivetrain {
 namespace {
@@ -168,6 +170,99 @@ TEST(DrivetrainManager, DisabledSetpointRampsToZeroThenDisablesTheDrives) {
   }
   EXPECT_EQ(r.command->velocity_rad_s[0], 0.0);
   EXPECT_FALSE(r.command->enable);
+}
+
+constexpr int64_t kHourUs = 3600000000;
+
+// Drives at `speed` from tick `from` to tick `to` (exclusive), one set-point per tick.
+// Returns how many set-points gave a command that follows them (enabled, not a hold).
+int DriveTicks(DrivetrainManager& dm, int64_t from, int64_t to, double speed) {
+  int followed = 0;
+  for (int64_t k = from; k < to; ++k) {
+    const TickResult t = dm.OnMotorState(Tick(k));
+    const SetpointResult r = dm.OnSetpoint(Setpoint(k, speed));
+    if (!t.hold_command && r.command && r.command->enable) ++followed;
+  }
+  return followed;
+}
+
+double Motor(double rim_speed_m_s) { return rim_speed_m_s / 0.03 * 264.0; }
+
+TEST(DrivetrainManager, FarFutureTickCostsOnlyThatTickAndTheRealTicksStartANewEpoch) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  MotorState forged = Tick(100);
+  forged.utime += kHourUs;
+  const TickResult f = dm.OnMotorState(forged);
+  ASSERT_TRUE(f.hold_command);  // the forged tick itself: the set-points look an hour old
+  EXPECT_FALSE(f.new_epoch);
+  // The real ticks are an hour behind it: a new epoch, not "stale" for an hour.
+  const TickResult t = dm.OnMotorState(Tick(100));
+  EXPECT_TRUE(t.new_epoch);
+  EXPECT_FALSE(t.hold_command);
+  SetpointResult r = dm.OnSetpoint(Setpoint(100, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
+  EXPECT_EQ(r.event, HoldEvent::kLeft);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);  // from rest
+  EXPECT_EQ(DriveTicks(dm, 101, 200, 0.02), 99);
+  r = dm.OnSetpoint(Setpoint(200, 0.02));
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontLeft], Motor(0.02), 1e-9);
+}
+
+TEST(DrivetrainManager, SlightlyOlderTickIsNoNewEpoch) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  MotorState older = Tick(99);
+  older.utime -= kMaxFutureUs;  // at the bound: the newest tick stays the newest
+  const TickResult t = dm.OnMotorState(older);
+  EXPECT_FALSE(t.new_epoch);
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(DriveTicks(dm, 100, 110, 0.02), 10);
+}
+
+TEST(DrivetrainManager, RestartedTickSourceStartsANewEpochFromRest) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  // A respawned simulator: utime (and seq) from 0 again, 5 s behind.
+  MotorState restart = Tick(0);
+  restart.utime = 0;
+  const TickResult t = dm.OnMotorState(restart);
+  EXPECT_TRUE(t.new_epoch);
+  EXPECT_EQ(t.event, HoldEvent::kEntered);
+  EXPECT_TRUE(dm.holding());
+  WheelSetpoints sp = Setpoint(0, 0.02);
+  sp.utime = 0;
+  const SetpointResult r = dm.OnSetpoint(sp);
+  ASSERT_TRUE(r.command);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);
+}
+
+TEST(DrivetrainManager, FarFutureSetpointIsRejectedAndTheRealStreamGoesOn) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  WheelSetpoints forged = Setpoint(100, -0.05);
+  forged.utime += kHourUs;
+  const SetpointResult f = dm.OnSetpoint(forged);
+  EXPECT_FALSE(f.command);
+  EXPECT_TRUE(f.future);
+  EXPECT_FALSE(f.stale);
+  // Not taken: the real set-points are still newer, and follow on without a hold.
+  EXPECT_EQ(DriveTicks(dm, 100, 200, 0.02), 100);
+  const SetpointResult r = dm.OnSetpoint(Setpoint(200, 0.02));
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontLeft], Motor(0.02), 1e-9);
+  // At the bound it is taken: a set-point may be a little ahead of the newest tick.
+  WheelSetpoints ahead = Setpoint(199, 0.02);  // tick 199 is the newest
+  ahead.utime += kMaxFutureUs;
+  EXPECT_TRUE(dm.OnSetpoint(ahead).command);
+}
+
+TEST(DrivetrainManager, FarFutureSetpointBeforeTheFirstTickIsForgottenAtIt) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  WheelSetpoints forged = Setpoint(0, -0.05);
+  forged.utime += kHourUs;
+  dm.OnSetpoint(forged);  // no tick to judge it against yet
+  EXPECT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
 }
 
 TEST(DrivetrainConfig, ShippedConfigLoads) {

@@ -1,6 +1,6 @@
 // Drivetrain wiring on memq://: wheel state per motor tick (same seq/utime), motor
-// commands per set-point (the set-point's seq/utime), hold commands on stale ticks, and in
-// lockstep ticks that wait for the set-point of the tick before.
+// commands per set-point (the set-point's seq/utime), hold commands on stale ticks, forged
+// far-future times, and in lockstep ticks that wait for the set-point of the tick before.
 #include "drivetrain/drivetrain_node.h"
 
 #include <gtest/gtest.h>
@@ -42,13 +42,16 @@ class DrivetrainNodeTest : public ::testing::Test {
       m.velocity_rad_s[i] = motor_velocity * (IsLeft(i) ? 1.0 : -1.0);
       m.status[i] = status;
     }
+    Publish(m);
+  }
+  void Publish(const motor_state_t& m) {
     lcm_.publish(channel::kMotorState, &m);
     Pump();
   }
-  void Plan(int64_t seq, double speed) {
+  void Plan(int64_t seq, double speed, int64_t utime_offset = 0) {
     wheel_speeds_t s{};
     s.seq = seq;
-    s.utime = Utime(seq);
+    s.utime = Utime(seq) + utime_offset;
     s.stage = "plan";
     for (double& v : s.speed_m_s) v = speed;
     s.enable = true;
@@ -116,6 +119,56 @@ TEST_F(DrivetrainNodeTest, SkippedTicksAreCountedAsDropped) {
   MotorTick(1);
   MotorTick(5);
   EXPECT_EQ(node_.counters().dropped, 3);
+}
+
+constexpr int64_t kHourUs = 3600000000;
+
+TEST_F(DrivetrainNodeTest, FarFutureSetpointIsRejectedCountedAndTheSetpointsGoOn) {
+  int64_t seq = 1;
+  for (; seq <= 20; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  // Forged: an hour ahead. For the next tick, so the join hands it over just before it.
+  Plan(seq, -0.05, kHourUs);
+  const size_t before = cmds_.size();
+  for (; seq <= 60; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  EXPECT_EQ(node_.counters().rejected, 1);
+  ASSERT_EQ(cmds_.size(), before + 40);  // one command per set-point, no hold
+  for (size_t i = before; i < cmds_.size(); ++i) {
+    EXPECT_TRUE(cmds_[i].enable) << i;
+    EXPECT_GT(cmds_[i].velocity_rad_s[kFrontLeft], 0.0) << i;
+  }
+  EXPECT_EQ(node_.counters().state, "running");
+  EXPECT_EQ(node_.counters().stale, 0);
+}
+
+TEST_F(DrivetrainNodeTest, FarFutureTickCostsOnlyThatTick) {
+  int64_t seq = 1;
+  for (; seq <= 20; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  motor_state_t forged{};
+  forged.seq = seq;
+  forged.utime = Utime(seq) + kHourUs;
+  for (int32_t& s : forged.status) s = 1;
+  Publish(forged);
+  ASSERT_FALSE(cmds_.empty());
+  EXPECT_FALSE(cmds_.back().enable);  // the forged tick: the set-points look an hour old
+  const size_t before = cmds_.size();
+  for (; seq <= 60; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  EXPECT_EQ(node_.new_epochs(), 1);
+  ASSERT_EQ(cmds_.size(), before + 40);
+  for (size_t i = before; i < cmds_.size(); ++i) EXPECT_TRUE(cmds_[i].enable) << i;
+  EXPECT_GT(cmds_.back().velocity_rad_s[kFrontLeft], 0.0);
+  EXPECT_EQ(node_.counters().state, "running");
 }
 
 // Lockstep (setpoint_sync_wait_s > 0) on memq://: what a node publishes, in order.
