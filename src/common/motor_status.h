@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace occ::motor_status {
 
@@ -22,6 +23,19 @@ inline constexpr int32_t kBusError = 1 << 9;          // bridge's CAN controller
 
 inline bool Usable(int32_t s) {
   return (s & kOperationEnabled) && !(s & (kFault | kHeartbeatLost | kNoData));
+}
+
+// Why Usable(s) is false, for log lines: "fault, no data", ...; "" if it is true.
+inline std::string UnusableReasons(int32_t s) {
+  std::string why;
+  const auto add = [&why](const char* reason) {
+    why += (why.empty() ? "" : ", ") + std::string(reason);
+  };
+  if (!(s & kOperationEnabled)) add("not Operation Enabled");
+  if (s & kFault) add("fault");
+  if (s & kHeartbeatLost) add("heartbeat lost");
+  if (s & kNoData) add("no data");
+  return why;
 }
 
 }  // namespace occ::motor_status

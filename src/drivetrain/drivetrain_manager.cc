@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/config.h"
+#include "common/motor_status.h"
 
 namespace occ::drivetrain {
 namespace {
@@ -24,6 +25,17 @@ DrivetrainConfig ReadConfig(const ConfigReader& c) {
 bool Finite(const WheelSetpoints& sp) {
   return std::all_of(sp.speed_m_s.begin(), sp.speed_m_s.end(),
                      [](double v) { return std::isfinite(v); });
+}
+
+// Bit i set: drive i is not usable. None when all four report no status bit at all: disabled
+// together, none failed (DrivetrainManager::OnMotorState).
+unsigned UnusableDrives(const MotorState& m) {
+  if (std::all_of(m.status.begin(), m.status.end(), [](int32_t s) { return s == 0; })) return 0;
+  unsigned drives = 0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!motor_status::Usable(m.status[i])) drives |= 1u << i;
+  }
+  return drives;
 }
 
 }  // namespace
@@ -65,6 +77,7 @@ TickResult DrivetrainManager::OnMotorState(const MotorState& m) {
       static_cast<int>(std::count(r.wheel.valid.begin(), r.wheel.valid.end(), false));
   if (StartsNewEpoch(m.utime, last_tick_utime_)) NewEpoch(&r);
   CheckSetpointAge(m, &r);
+  CheckDrives(m, &r);
   return r;
 }
 
@@ -93,8 +106,22 @@ void DrivetrainManager::CheckSetpointAge(const MotorState& m, TickResult* r) {
   if (m.utime - reference <= TimeoutUs()) return;
   if (!holding_) r->event = HoldEvent::kEntered;
   holding_ = true;
+  r->setpoint_stale = true;
   ResetShapers();
   r->hold_command = ZeroCommand(m.utime, m.seq);
+}
+
+void DrivetrainManager::CheckDrives(const MotorState& m, TickResult* r) {
+  r->unusable_drives = UnusableDrives(m);
+  const bool hold = r->unusable_drives != 0;
+  if (hold != drives_held_) r->drive_event = hold ? HoldEvent::kEntered : HoldEvent::kLeft;
+  drives_held_ = hold;
+  if (hold) {
+    ResetShapers();
+    r->hold_command = ZeroCommand(m.utime, m.seq);
+  } else if (r->drive_event == HoldEvent::kLeft) {
+    setpoint_clock_.Restart();  // the next set-point starts from rest: dt = 0
+  }
 }
 
 SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoints& sp) {
@@ -107,6 +134,12 @@ SetpointResult DrivetrainManager::OnSetpoint(const WheelSetpoints& sp) {
   if (last_setpoint_utime_ >= 0 && sp.utime <= last_setpoint_utime_) return r;
   if (last_tick_utime_ >= 0 && sp.utime < last_tick_utime_ - TimeoutUs()) {
     r.stale = true;
+    return r;
+  }
+  if (drives_held_) {
+    // Fresh, so no set-point hold comes on top; the drives stay at zero until usable.
+    last_setpoint_utime_ = sp.utime;
+    r.drives_held = true;
     return r;
   }
   // The first set-point, and the first after a hold, start from rest: dt = 0.

@@ -63,6 +63,8 @@ DrivetrainModel ReadCalibration(const ConfigReader& c, const DrivetrainModel& no
 
 }  // namespace
 
+const char* WheelName(int wheel) { return kWheelNames[wheel]; }
+
 DrivetrainModel ModelFromRobot(const RobotConfig& robot) {
   DrivetrainModel model;
   model.gear_ratio = robot.gear_ratio;

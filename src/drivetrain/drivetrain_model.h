@@ -55,6 +55,9 @@ struct MotorState {
   std::array<int32_t, kNumWheels> status{};
 };
 
+// "FL", "FR", "RR", "RL".
+const char* WheelName(int wheel);
+
 // Converts one tick. A wheel whose status is not motor_status::Usable (the one rule:
 // src/common/motor_status.h), or whose data is non-finite, gets valid = false and zeros
 // (never NaN downstream).

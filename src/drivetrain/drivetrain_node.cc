@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
+#include "common/motor_status.h"
 #include "common/tick_clock.h"
 #include "drivetrain/drivetrain_lcm.h"
 
@@ -73,22 +75,24 @@ void DrivetrainNode::HandleTick(const occ::motor_state_t& msg) {
     }
   }
   if (r.hold_command) {
-    ++counters_.stale;
     const occ::motor_cmd_t cmd = ToLcm(*r.hold_command);
     lcm_.publish(channel::kMotorCmd, &cmd);
   }
+  if (r.setpoint_stale) ++counters_.stale;
   if (r.new_epoch) {
     LogNewEpoch(msg, newest_utime);
   } else {
     LogHold(r.event, r.setpoint_age_s, msg.seq);
   }
-  counters_.state = manager_.holding() ? "hold" : "running";
+  LogDriveHold(r, msg);
+  UpdateState();
   counters_.last_seq = msg.seq;
   counters_.RecordStep(static_cast<double>(MonotonicUs() - t0));
 }
 
 void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {
   const SetpointResult r = manager_.OnSetpoint(FromLcm(msg));
+  if (r.drives_held) return;  // the tick's hold command stands; the hold is logged
   if (!r.command) {
     if (r.stale) {
       ++counters_.stale;
@@ -105,7 +109,7 @@ void DrivetrainNode::HandleSetpoint(const occ::wheel_speeds_t& msg) {
   const occ::motor_cmd_t cmd = ToLcm(*r.command);
   lcm_.publish(channel::kMotorCmd, &cmd);
   LogHold(r.event, 0.0, msg.seq);
-  counters_.state = manager_.holding() ? "hold" : "running";
+  UpdateState();
 }
 
 std::string DrivetrainNode::RefusalReason(const SetpointResult& r) const {
@@ -115,6 +119,14 @@ std::string DrivetrainNode::RefusalReason(const SetpointResult& r) const {
            std::to_string(manager_.newest_tick_utime()) + " us)";
   }
   return "non-finite or out-of-order";
+}
+
+void DrivetrainNode::UpdateState() {
+  if (manager_.drives_held()) {
+    counters_.state = "hold (drive not usable)";
+  } else {
+    counters_.state = manager_.holding() ? "hold" : "running";
+  }
 }
 
 void DrivetrainNode::LogHold(HoldEvent event, double age_s, int64_t seq) {
@@ -137,6 +149,29 @@ void DrivetrainNode::LogNewEpoch(const occ::motor_state_t& msg, int64_t newest_u
       "source restarted, or that tick was forged. New epoch: set-points of the old one "
       "forgotten, holding until a set-point comes ({} more suppressed)",
       msg.seq, msg.utime, kMaxFutureUs / 1000, newest_utime, suppressed);
+}
+
+void DrivetrainNode::LogDriveHold(const TickResult& r, const occ::motor_state_t& msg) {
+  if (r.drive_event == HoldEvent::kEntered) {
+    ++drive_holds_;
+    std::string drives;
+    for (int i = 0; i < kNumWheels; ++i) {
+      if (!(r.unusable_drives & (1u << i))) continue;
+      char bits[16];
+      std::snprintf(bits, sizeof bits, "0x%03x", static_cast<unsigned>(msg.status[i]));
+      drives += std::string(drives.empty() ? "" : ", ") + WheelName(i) + " (status " + bits + ": " +
+                motor_status::UnusableReasons(msg.status[i]) + ")";
+    }
+    spdlog::warn(
+        "drivetrain: HOLD at tick {}: drive {} not usable: commanding zero speed to all four "
+        "until all are usable",
+        msg.seq, drives);
+  } else if (r.drive_event == HoldEvent::kLeft) {
+    spdlog::info(
+        "drivetrain: drive hold released at tick {}: all four drives usable, driving "
+        "resumes from rest",
+        msg.seq);
+  }
 }
 
 }  // namespace occ::drivetrain

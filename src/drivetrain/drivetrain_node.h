@@ -1,7 +1,7 @@
 // Wiring of the drivetrain manager to LCM:
-//   OCC_MOTOR_STATE -> OCC_WHEEL_STATE (same seq/utime), and while holding a zero
-//   OCC_MOTOR_CMD for the tick; set-point channel -> OCC_MOTOR_CMD (seq/utime of the
-//   set-point).
+//   OCC_MOTOR_STATE -> OCC_WHEEL_STATE (same seq/utime), and while holding (a stale
+//   set-point, or a drive not usable) a zero OCC_MOTOR_CMD for the tick; set-point channel
+//   -> OCC_MOTOR_CMD (seq/utime of the set-point; none during the drive hold).
 //
 // Join (common/tick_join.h): ticks come from outside the cascade (the bridge, the
 // simulator, a log player), so they queue. With setpoint_sync_wait_s > 0 (lockstep) a
@@ -37,15 +37,19 @@ class DrivetrainNode : public StageNode {
   // Monotonic time at which OnWall() must run next, or -1 if no tick waits.
   int64_t deadline_us() const override { return join_.deadline_us(); }
   size_t waiting() const { return join_.waiting(); }
-  // New tick epochs (a tick far behind the newest: drivetrain_manager.h), each also logged.
+  // Times the drive hold was entered (a drive not usable), and new tick epochs (a tick far
+  // behind the newest: drivetrain_manager.h), each also logged.
+  int64_t drive_holds() const { return drive_holds_; }
   int64_t new_epochs() const { return new_epochs_; }
 
  private:
   void HandleTick(const occ::motor_state_t& msg);
   void HandleSetpoint(const occ::wheel_speeds_t& msg);
   std::string RefusalReason(const SetpointResult& r) const;
+  void UpdateState();
   void LogHold(HoldEvent event, double age_s, int64_t seq);
   void LogNewEpoch(const occ::motor_state_t& msg, int64_t newest_utime);
+  void LogDriveHold(const TickResult& r, const occ::motor_state_t& msg);
 
   lcm::LCM& lcm_;
   DrivetrainManager manager_;
@@ -53,6 +57,7 @@ class DrivetrainNode : public StageNode {
   HealthCounters counters_;
   TickJoin<occ::motor_state_t> join_;
   int64_t last_tick_seq_ = -1;  // newest tick handled
+  int64_t drive_holds_ = 0;
   int64_t new_epochs_ = 0;
   Throttle invalid_log_;
   Throttle reject_log_;

@@ -1,5 +1,5 @@
 // Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering, forged
-// far-future times.
+// far-future times, drive hold.
 #include "drivetrain/drivetrain_manager.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/motor_status.h"
 #include "common/tick_clock.h"
 
 namespace occ::drivetrain {
@@ -263,6 +264,89 @@ TEST(DrivetrainManager, FarFutureSetpointBeforeTheFirstTickIsForgottenAtIt) {
   forged.utime += kHourUs;
   dm.OnSetpoint(forged);  // no tick to judge it against yet
   EXPECT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+}
+
+MotorState TickWithStatus(int64_t k, int drive, int32_t status) {
+  MotorState m = Tick(k);
+  m.status[drive] = status;
+  return m;
+}
+
+TEST(DrivetrainManager, FaultedDriveHoldsAllFourAtZeroUntilAllAreUsableThenResumesFromRest) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  int64_t k = 100;
+  const int32_t faulted = motor_status::kOperationEnabled | motor_status::kFault;
+  TickResult t = dm.OnMotorState(TickWithStatus(k, kRearRight, faulted));
+  ASSERT_TRUE(t.hold_command);
+  EXPECT_FALSE(t.hold_command->enable);
+  EXPECT_EQ(t.hold_command->seq, k);
+  for (double v : t.hold_command->velocity_rad_s) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(t.drive_event, HoldEvent::kEntered);
+  EXPECT_EQ(t.unusable_drives, 1u << kRearRight);
+  EXPECT_FALSE(t.setpoint_stale);
+  SetpointResult r = dm.OnSetpoint(Setpoint(k, 0.02));
+  EXPECT_FALSE(r.command);
+  EXPECT_TRUE(r.drives_held);
+  EXPECT_TRUE(dm.holding());
+  // Held for as long as the drive is faulted; the set-points stay fresh meanwhile.
+  for (++k; k < 150; ++k) {
+    t = dm.OnMotorState(TickWithStatus(k, kRearRight, faulted));
+    ASSERT_TRUE(t.hold_command) << k;
+    EXPECT_EQ(t.drive_event, HoldEvent::kNone);
+    EXPECT_FALSE(t.setpoint_stale) << k;
+    EXPECT_FALSE(dm.OnSetpoint(Setpoint(k, 0.02)).command) << k;
+  }
+  t = dm.OnMotorState(Tick(k));
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(t.drive_event, HoldEvent::kLeft);
+  EXPECT_FALSE(dm.holding());
+  r = dm.OnSetpoint(Setpoint(k, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);  // from rest
+  dm.OnMotorState(Tick(++k));
+  r = dm.OnSetpoint(Setpoint(k, 0.02));
+  EXPECT_GT(r.command->velocity_rad_s[kFrontLeft], 0.0);
+  EXPECT_LT(r.command->velocity_rad_s[kFrontLeft], Motor(0.02) * 0.05);  // ramping up
+}
+
+TEST(DrivetrainManager, EveryReasonADriveIsNotUsableHoldsAllFour) {
+  using namespace motor_status;
+  for (const int32_t status : {kOperationEnabled | kFault, kOperationEnabled | kHeartbeatLost,
+                               kOperationEnabled | kNoData, kQuickStop, kNotReady | kNoData, 0}) {
+    DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+    ASSERT_EQ(DriveTicks(dm, 0, 10, 0.02), 10);
+    const TickResult t = dm.OnMotorState(TickWithStatus(10, kFrontRight, status));
+    ASSERT_TRUE(t.hold_command) << status;
+    EXPECT_EQ(t.unusable_drives, 1u << kFrontRight) << status;
+    EXPECT_FALSE(dm.OnSetpoint(Setpoint(10, 0.02)).command) << status;
+  }
+}
+
+TEST(DrivetrainManager, DrivesNotYetEnabledAtStartUpHold) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  MotorState booting = Tick(0);
+  booting.status.fill(motor_status::kNotReady | motor_status::kNoData);  // the bridge booting
+  const TickResult t = dm.OnMotorState(booting);
+  ASSERT_TRUE(t.hold_command);
+  EXPECT_EQ(t.unusable_drives, 0xfu);
+  EXPECT_FALSE(dm.OnSetpoint(Setpoint(0, 0.02)).command);
+}
+
+// The simulator reports Operation Enabled only while commanded enabled, and nothing at all
+// before the first command and after one with enable = false: all four disabled together,
+// none failed. Holding there would keep its drives disabled for ever.
+TEST(DrivetrainManager, AllFourDrivesReportingNoStatusBitAreDisabledNotFailed) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  MotorState disabled = Tick(0);
+  disabled.status.fill(0);
+  const TickResult t = dm.OnMotorState(disabled);
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(t.unusable_drives, 0u);
+  const SetpointResult r = dm.OnSetpoint(Setpoint(0, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
 }
 
 TEST(DrivetrainConfig, ShippedConfigLoads) {

@@ -1,6 +1,7 @@
 // Drivetrain wiring on memq://: wheel state per motor tick (same seq/utime), motor
-// commands per set-point (the set-point's seq/utime), hold commands on stale ticks, forged
-// far-future times, and in lockstep ticks that wait for the set-point of the tick before.
+// commands per set-point (the set-point's seq/utime), hold commands on stale ticks and while
+// a drive is not usable, forged far-future times, and in lockstep ticks that wait for the
+// set-point of the tick before.
 #include "drivetrain/drivetrain_node.h"
 
 #include <gtest/gtest.h>
@@ -168,6 +169,37 @@ TEST_F(DrivetrainNodeTest, FarFutureTickCostsOnlyThatTick) {
   ASSERT_EQ(cmds_.size(), before + 40);
   for (size_t i = before; i < cmds_.size(); ++i) EXPECT_TRUE(cmds_[i].enable) << i;
   EXPECT_GT(cmds_.back().velocity_rad_s[kFrontLeft], 0.0);
+  EXPECT_EQ(node_.counters().state, "running");
+}
+
+TEST_F(DrivetrainNodeTest, DriveNotUsableHoldsAllFourAndIsCounted) {
+  int64_t seq = 1;
+  for (; seq <= 20; ++seq) {
+    MotorTick(seq);
+    Plan(seq, 0.02);
+  }
+  const size_t before = cmds_.size();
+  motor_state_t lost{};
+  for (int64_t end = seq + 10; seq < end; ++seq) {
+    lost.seq = seq;
+    lost.utime = Utime(seq);
+    for (int32_t& s : lost.status) s = 1;
+    lost.status[kFrontRight] = 1 | 4;  // heartbeat lost
+    Publish(lost);
+    Plan(seq, 0.02);
+  }
+  ASSERT_EQ(cmds_.size(), before + 10);  // one hold command per tick, none per set-point
+  for (size_t i = before; i < cmds_.size(); ++i) {
+    EXPECT_FALSE(cmds_[i].enable) << i;
+    for (double v : cmds_[i].velocity_rad_s) EXPECT_EQ(v, 0.0) << i;
+  }
+  EXPECT_EQ(node_.counters().state, "hold (drive not usable)");
+  EXPECT_EQ(node_.drive_holds(), 1);
+  EXPECT_EQ(node_.counters().stale, 0);
+  MotorTick(seq);
+  Plan(seq, 0.02);
+  ASSERT_EQ(cmds_.size(), before + 11);
+  EXPECT_TRUE(cmds_.back().enable);
   EXPECT_EQ(node_.counters().state, "running");
 }
 
