@@ -119,6 +119,16 @@ Offer PlanarController::Take(const TeleopCommand& cmd, int64_t arrival_utime) {
   return Offer::kTaken;
 }
 
+void PlanarController::NewEpoch() {
+  command_ = TeleopCommand{};
+  has_command_ = false;
+  arrival_utime_ = -1;
+  source_.clear();
+  source_utime_ = -1;
+  stopping_early_ = false;
+  clock_.Restart();
+}
+
 CommandState PlanarController::Classify(int64_t tick_utime) const {
   if (!has_command_) return CommandState::kNone;
   const int64_t timeout_us = std::llround(config_.teleop_timeout_s * 1e6);

@@ -118,6 +118,11 @@ class PlanarController {
   Offer Take(const TeleopCommand& cmd, int64_t arrival_utime);
   // The source that has the robot ("" before the first command).
   const std::string& source() const { return source_; }
+  // The tick clock went back (a new epoch: planar_node.h). The command and the source that
+  // has the robot were timed on the old clock, kept they would never go stale (or never be
+  // silent) until the new clock caught up: both are dropped, and the speeds ramp to zero
+  // from where they are until a command comes.
+  void NewEpoch();
 
   // One tick at tick time `tick_utime`; dt_s is clamped to [0, max_step_s].
   //

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "common/tick_clock.h"
 #include "planar_control/planar_lcm.h"
 
 namespace occ::planar {
@@ -70,15 +71,32 @@ void PlanarNode::TakeCommand(const occ::teleop_t& msg) {
 void PlanarNode::OnWheelState(const occ::wheel_state_t& msg) {
   ++counters_.received;
   // A seq not newer than the last is a restarted tick source (the join starts a new
-  // epoch); a newer seq from an older time is a broken one.
-  const bool restarted = msg.seq <= last_tick_seq_;
+  // epoch), and so is a time more than kMaxFutureUs behind the newest (common/tick_clock.h:
+  // the source restarted its clock, or the newest tick was forged far ahead); a newer seq
+  // from a slightly older time is a broken one.
+  const bool restarted = msg.seq <= last_tick_seq_ || StartsNewEpoch(msg.utime, last_tick_utime_);
   if (!restarted && msg.utime <= last_tick_utime_) {
     ++counters_.rejected;
     return;
   }
+  if (msg.utime < last_tick_utime_) NewEpoch(msg);
   last_tick_seq_ = msg.seq;
   last_tick_utime_ = msg.utime;
   join_.AddTick(msg, msg.seq, MonotonicUs());
+}
+
+// Before the tick's own command is taken: it is stamped with the new epoch's time.
+void PlanarNode::NewEpoch(const occ::wheel_state_t& msg) {
+  ++new_epochs_;
+  controller_.NewEpoch();
+  int64_t suppressed = 0;
+  if (epoch_log_.Allow(&suppressed)) {
+    spdlog::warn(
+        "planar_control: tick {} at {} us is behind the newest tick ({} us): the tick source "
+        "restarted, or that tick was forged. New epoch: teleop command dropped, ramping to zero "
+        "until one comes ({} more suppressed)",
+        msg.seq, msg.utime, last_tick_utime_, suppressed);
+  }
 }
 
 void PlanarNode::Process(const occ::wheel_state_t& msg) {

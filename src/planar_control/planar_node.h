@@ -2,7 +2,10 @@
 //
 // Clock: the wheel-state tick is the only clock. A teleop command is stamped on arrival
 // with the utime of the newest tick seen (never with teleop_t.utime, which each source
-// stamps from its own clock), so staleness is measured in tick time.
+// stamps from its own clock), so staleness is measured in tick time. A tick whose seq goes
+// back, or whose time goes more than kMaxFutureUs back (common/tick_clock.h), starts a new
+// epoch; if its time went back, the command timed on the old clock is dropped. So one forged
+// far-future tick costs that tick, not every tick until its time is reached.
 //
 // Join (common/tick_join.h): a command that answers a tick (teleop_t.tick_seq >= 0: a
 // mission on the tick clock) belongs to that tick: it is held until its tick arrives and
@@ -36,11 +39,14 @@ class PlanarNode : public StageNode {
   // Monotonic time at which OnWall() must run next, or -1 if nothing waits.
   int64_t deadline_us() const override { return join_.deadline_us(); }
   bool waiting() const { return join_.waiting() > 0; }
+  // Ticks whose time went back (a new epoch), each also logged.
+  int64_t new_epochs() const { return new_epochs_; }
 
  private:
   void OnTeleop(const occ::teleop_t& msg);
   void TakeCommand(const occ::teleop_t& msg);
   void OnWheelState(const occ::wheel_state_t& msg);
+  void NewEpoch(const occ::wheel_state_t& msg);
   void Process(const occ::wheel_state_t& tick);
   void LogState(const PlanarOutput& out);
 
@@ -51,8 +57,10 @@ class PlanarNode : public StageNode {
   int64_t last_tick_seq_ = -1;
   int64_t last_tick_utime_ = -1;  // newest tick received (arrival stamp of commands)
   CommandState last_state_ = CommandState::kNone;
+  int64_t new_epochs_ = 0;
   Throttle reject_log_;
   Throttle stale_log_;
+  Throttle epoch_log_;
 };
 
 }  // namespace occ::planar

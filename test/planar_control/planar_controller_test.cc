@@ -1,4 +1,5 @@
-// Planar control laws: skid-steer mapping, ramps, deadman, stale commands, rejection.
+// Planar control laws: skid-steer mapping, ramps, deadman, stale commands, rejection, new
+// tick epochs.
 #include "planar_control/planar_controller.h"
 
 #include <gtest/gtest.h>
@@ -441,6 +442,28 @@ TEST(PlanarController, OneTeleopSourceAtATimeAndAStopFromAnyIsTaken) {
   EXPECT_EQ(pc.Take(from("keyboard", Cmd(0.05, 0.0)), 4001 + timeout_us), Offer::kTaken);
   EXPECT_EQ(pc.source(), "keyboard");  // the gamepad has been silent for the timeout
   EXPECT_EQ(pc.Take(from("gamepad", Cmd(1e9, 0.0)), 4002 + timeout_us), Offer::kInvalid);
+}
+
+// The tick clock went back (a restarted simulator, or a forged far-future tick before): the
+// command and the owner timed on the old clock are dropped, so neither outlives its timeout
+// in the new epoch.
+TEST(PlanarController, NewEpochDropsTheCommandAndTheSourceTimedOnTheOldClock) {
+  PlanarController pc(Config());
+  TeleopCommand gamepad = Cmd(0.02, 0.0);
+  gamepad.source = "gamepad";
+  int64_t k = 1800000;  // 3600 s of 2 ms ticks
+  ASSERT_TRUE(pc.SetCommand(gamepad, k * kTickUs));
+  EXPECT_GT(RunTicks(pc, &k, 100).body.linear_m_s, 0.0);
+  pc.NewEpoch();
+  k = 0;
+  const PlanarOutput out = RunTicks(pc, &k, 100);
+  EXPECT_EQ(out.state, CommandState::kNone);
+  EXPECT_EQ(out.body.linear_m_s, 0.0);  // ramped to zero, not driven for another hour
+  EXPECT_FALSE(out.enable);
+  TeleopCommand keyboard = Cmd(0.03, 0.0);
+  keyboard.source = "keyboard";
+  EXPECT_EQ(pc.Take(keyboard, k * kTickUs), Offer::kTaken);  // the gamepad no longer owns it
+  EXPECT_EQ(pc.source(), "keyboard");
 }
 
 }  // namespace

@@ -116,6 +116,45 @@ TEST_F(PlanarNodeTest, RestartedTickSourceIsPlannedFromItsFirstTick) {
   EXPECT_EQ(node_.counters().rejected, 0);
 }
 
+TEST_F(PlanarNodeTest, FarFutureTickCostsOnlyThatTickAndThePlansGoOn) {
+  const int64_t kHourUs = 3600000000;
+  int64_t seq = 1;
+  for (; seq <= 5; ++seq) {
+    Teleop(0.02, 0.0, true, 0);  // a gamepad: one command per period, tied to no tick
+    Tick(seq, seq * 2000);
+  }
+  Tick(seq, seq * 2000 + kHourUs);  // forged: an hour ahead, with the next seq
+  for (++seq; seq <= 20; ++seq) {
+    Teleop(0.02, 0.0, true, 0);
+    Tick(seq, seq * 2000);
+  }
+  // Every real tick is planned (before: refused as older than the forged one, for an hour).
+  ASSERT_EQ(plans_.size(), 20u);
+  EXPECT_EQ(node_.counters().rejected, 0);
+  EXPECT_EQ(node_.new_epochs(), 1);
+  for (size_t i = 6; i < plans_.size(); ++i) {
+    EXPECT_EQ(plans_[i].seq, static_cast<int64_t>(i + 1));
+    EXPECT_EQ(plans_[i].utime, static_cast<int64_t>(i + 1) * 2000);
+    EXPECT_TRUE(plans_[i].enable);
+  }
+  // The command stamped on the forged tick's clock is dropped with it: from the next one on
+  // the plans follow the commands again.
+  for (size_t i = 7; i < plans_.size(); ++i) {
+    EXPECT_DOUBLE_EQ(plans_[i].speed_m_s[kFrontLeft], 0.02) << i;
+  }
+  EXPECT_EQ(node_.counters().state, "running");
+}
+
+TEST_F(PlanarNodeTest, CommandTimedBeforeTheTickClockWentBackStillGoesStale) {
+  Tick(1, 10000000);
+  Teleop(0.02, 0.0, true, 0);  // stamped 10 s; then the teleop dies
+  // A restarted simulator: seq and utime from 0. The command is dropped, not live until the
+  // new clock passes 10.5 s.
+  for (int64_t s = 0; s <= 10; ++s) Tick(s, s * 2000);
+  EXPECT_EQ(plans_.back().speed_m_s[kFrontLeft], 0.0);
+  EXPECT_EQ(node_.counters().state, "no command");
+}
+
 TEST_F(PlanarNodeTest, TickLockedTeleopIsWaitedForAndItsCommandUsedOnItsOwnTick) {
   Tick(1, 2000);
   Teleop(0.02, 0.0, true, 2000, 1);  // answers tick 1: a tick-clock mission
