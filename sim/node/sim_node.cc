@@ -18,21 +18,35 @@ SimNode::SimNode(lcm::LCM* lcm, Simulator* sim, const SimNodeOptions& options)
 void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
   ++counters_.received;
   const MotorCommand c = FromLcm(msg);
+  if (c.seq > sim_->sensors().seq) {
+    // It answers a tick not published yet: forged, or from a run before this simulator
+    // started. Taken, its seq would satisfy every lockstep wait to come, and the simulator
+    // would run on without reading another command.
+    Refuse(c, "answers tick " + std::to_string(c.seq) + ", newer than the newest tick " +
+                  std::to_string(sim_->sensors().seq));
+    return;
+  }
+  if (c.seq < command_.seq) {
+    ++counters_.stale;  // a late answer: the newer one stands
+    return;
+  }
   for (double v : c.velocity_rad_s) {
     if (!std::isfinite(v)) {
       // Rejected here and counted; the drives keep their previous targets (docs/STYLE.md 6).
-      ++counters_.rejected;
-      int64_t suppressed = 0;
-      if (log_throttle_.Allow(&suppressed)) {
-        spdlog::warn("sim: motor command seq {} has a non-finite speed: rejected ({} more)", c.seq,
-                     suppressed);
-      }
+      Refuse(c, "a non-finite speed");
       command_.seq = c.seq;  // it answers the tick, the targets stay
       return;
     }
   }
-  if (c.seq < command_.seq) ++counters_.stale;
   command_ = c;
+}
+
+void SimNode::Refuse(const MotorCommand& c, const std::string& why) {
+  ++counters_.rejected;
+  int64_t suppressed = 0;
+  if (log_throttle_.Allow(&suppressed)) {
+    spdlog::warn("sim: motor command seq {} rejected: {} ({} more)", c.seq, why, suppressed);
+  }
 }
 
 void SimNode::PublishTick() {

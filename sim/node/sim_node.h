@@ -39,7 +39,10 @@ class SimNode {
   int64_t timeouts() const { return timeouts_; }
 
  private:
+  // A command is taken if it answers a published tick not older than the newest answered
+  // one; one for a tick not published yet is rejected, an older one counted stale.
   void OnCommand(const occ::motor_cmd_t& msg);
+  void Refuse(const MotorCommand& c, const std::string& why);
   void PublishTick();
   void PublishHealth(bool force);
   bool Done() const;

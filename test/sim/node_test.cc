@@ -1,5 +1,5 @@
 // The simulator node on memq:// (in-process LCM): lockstep answers, motor-state stream,
-// ground truth, obstacle announcements and rejection of non-finite commands.
+// ground truth, obstacle announcements and rejection of non-finite and forged commands.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,7 +17,8 @@ struct Responder {
   RobotConfig robot;
   int64_t states = 0, truths = 0, last_seq = -1, out_of_order = 0;
   std::vector<occ::obstacle_t> obstacles;
-  bool poison = false;  // answer with a NaN speed
+  bool poison = false;    // answer with a NaN speed
+  int64_t forge_at = -1;  // before answering this tick, send a command for a far-future tick
 
   void Attach() {
     Subscribe<occ::motor_state_t>(*lcm, channel::kMotorState, 100,
@@ -38,6 +39,12 @@ struct Responder {
     for (int i = 0; i < 4; ++i) c.velocity_rad_s[i] = t[i];
     if (poison && m.seq % 2 == 1) c.velocity_rad_s[1] = std::nan("");
     c.enable = true;
+    if (m.seq == forge_at) {
+      occ::motor_cmd_t forged = c;
+      forged.seq = m.seq + 1000000000;
+      for (double& v : forged.velocity_rad_s) v = -v;  // backwards
+      lcm->publish(channel::kMotorCmd, &forged);
+    }
     lcm->publish(channel::kMotorCmd, &c);
   }
 };
@@ -91,6 +98,30 @@ TEST(SimNode, NonFiniteCommandsAreRejectedCountedAndTheTickGoesOn) {
   EXPECT_EQ(node.timeouts(), 0);
   EXPECT_EQ(node.counters().rejected, 250);  // every odd tick of 500
   EXPECT_GT(sim.truth().speed_m_s, 0.005);   // the drives kept the valid targets
+}
+
+TEST(SimNode, ForgedCommandForAFarFutureTickIsRejectedAndTheLockstepGoesOn) {
+  lcm::LCM lcm("memq://");
+  const RobotConfig robot = testing::ShippedRobot();
+  Simulator sim(robot, testing::FlatTrack(0.0), SimOptions{});
+  SimNodeOptions no;
+  no.mode = Mode::kLockstep;
+  no.duration_s = 1.0;
+  SimNode node(&lcm, &sim, no);
+  Responder r(&lcm, robot);
+  r.forge_at = 100;
+  r.Attach();
+  std::atomic<bool> stop{false};
+  node.Run(stop);
+  // Taken, its seq would have ended every wait: the simulator would have run the remaining
+  // ticks backwards without reading another command.
+  EXPECT_EQ(node.counters().rejected, 1);
+  EXPECT_EQ(node.counters().received, 501);  // 500 answers and the forged one
+  while (lcm.handleTimeout(0) > 0) {         // the last state is still queued
+  }
+  EXPECT_EQ(node.timeouts(), 0);
+  EXPECT_EQ(r.out_of_order, 0);
+  EXPECT_GT(sim.truth().speed_m_s, 0.005);  // driven forward by the real answers
 }
 
 TEST(SimNode, LockstepTimeoutIsCountedAndKeepsTheLastCommand) {
