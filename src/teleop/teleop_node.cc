@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "common/tick_clock.h"
 #include "occ/wheel_state_t.hpp"
 #include "teleop/teleop_lcm.h"
 
@@ -19,23 +20,36 @@ MissionNode::MissionNode(lcm::LCM& lcm, const Mission& mission)
 
 void MissionNode::SubscribeTicks() {
   Subscribe<occ::wheel_state_t>(lcm_, channel::kWheelState, kControlQueue,
-                                [this](const occ::wheel_state_t& m) { OnClock(m.utime, m.seq); });
+                                [this](const occ::wheel_state_t& m) { OnTick(m.utime, m.seq); });
 }
 
-void MissionNode::OnClock(int64_t clock_utime, int64_t tick_seq) {
+void MissionNode::OnTick(int64_t utime, int64_t seq) {
+  if (tick_clock_us_ < 0) {
+    tick_clock_us_ = utime;
+  } else if (InFarFuture(utime, last_tick_utime_)) {
+    ++counters_.rejected;
+    tick_clock_us_ += kMaxFutureUs;
+  } else if (utime > last_tick_utime_) {
+    tick_clock_us_ += utime - last_tick_utime_;
+  }
+  last_tick_utime_ = utime;
+  Step(tick_clock_us_, utime, seq);
+}
+
+void MissionNode::Step(int64_t clock_us, int64_t utime, int64_t tick_seq) {
   ++counters_.received;
   if (done_) return;
-  const MissionStep step = runner_.Advance(clock_utime);
+  const MissionStep step = runner_.Advance(clock_us);
   for (const ObstacleAnnouncement& o : step.obstacles) {
-    occ::obstacle_t msg = ToLcm(o, clock_utime, obstacle_seq_++);
+    occ::obstacle_t msg = ToLcm(o, utime, obstacle_seq_++);
     msg.tick_seq = tick_seq;
     lcm_.publish(channel::kObstacle, &msg);
     spdlog::info("teleop: t={:.3f} s: announced {} edge (gamma {} deg) in {} m", step.t_s, o.kind,
                  o.gamma_deg, o.distance_m);
   }
   const MissionSample& s = step.sample;
-  occ::teleop_t msg = MakeTeleop(clock_utime, seq_++, source_, s.linear_speed_m_s,
-                                 s.angular_speed_rad_s, s.deadman && !s.finished);
+  occ::teleop_t msg = MakeTeleop(utime, seq_++, source_, s.linear_speed_m_s, s.angular_speed_rad_s,
+                                 s.deadman && !s.finished);
   msg.tick_seq = tick_seq;
   lcm_.publish(channel::kTeleop, &msg);
   if (s.segment != last_segment_) {

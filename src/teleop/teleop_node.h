@@ -1,8 +1,8 @@
 // Teleop sources wired to LCM. Each publishes teleop_t on OCC_TELEOP; missions also
 // publish obstacle_t on OCC_OBSTACLE at their announced times.
 //   mission, clock ticks: one command per OCC_WHEEL_STATE tick, utime = the tick's utime,
-//                         tick_seq = the tick's seq,
-//                         mission time = tick utime - first tick utime (lockstep-safe)
+//                         tick_seq = the tick's seq, mission time = the sum of the steps
+//                         between tick utimes (lockstep-safe), each in [0, kMaxFutureUs]
 //   mission, clock wall:  one command per timer period, utime = wall clock
 //   gamepad / keyboard:   one command per timer period, utime = wall clock
 // Every source sends a stop (deadman released) when it ends.
@@ -29,17 +29,27 @@ class MissionNode {
 
   // Follow the tick clock: subscribes OCC_WHEEL_STATE.
   void SubscribeTicks();
+  // One wheel-state tick. Mission time advances by the step from the tick before, but not
+  // back (a tick source that restarted its clock: the mission goes on where it was) and by
+  // at most kMaxFutureUs (common/tick_clock.h): one forged far-future tick would end the
+  // mission at once. A longer step is counted in `rejected`.
+  void OnTick(int64_t utime, int64_t seq);
   // One step of mission time at `clock_utime` (also the messages' utime); `tick_seq`: the
   // wheel-state tick it answers, -1 on the wall clock.
-  void OnClock(int64_t clock_utime, int64_t tick_seq);
+  void OnClock(int64_t clock_utime, int64_t tick_seq) { Step(clock_utime, clock_utime, tick_seq); }
   bool done() const { return done_; }
   const HealthCounters& counters() const { return counters_; }
 
  private:
+  // Mission time at `clock_us`, messages stamped `utime`.
+  void Step(int64_t clock_us, int64_t utime, int64_t tick_seq);
+
   lcm::LCM& lcm_;
   MissionRunner runner_;
   std::string source_;
   HealthCounters counters_;
+  int64_t last_tick_utime_ = -1;
+  int64_t tick_clock_us_ = -1;  // mission clock on the ticks (starts at the first tick's utime)
   int64_t seq_ = 0;
   int64_t obstacle_seq_ = 0;
   int last_segment_ = -2;

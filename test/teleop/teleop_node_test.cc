@@ -1,6 +1,7 @@
 // Teleop wiring on memq://: a tick-clock mission publishes one command per wheel-state
 // tick stamped with the tick's utime, announces obstacles at their mission time, and
-// finishes with stops; a device that is not a gamepad is refused with a message.
+// finishes with stops, whatever one forged or restarted tick time; a device that is not a
+// gamepad is refused with a message.
 #include "teleop/teleop_node.h"
 
 #include <gtest/gtest.h>
@@ -69,6 +70,36 @@ TEST_F(MissionNodeTest, MissionFollowsTheTickClockNotTheWallClock) {
   EXPECT_EQ(obstacles_[0].kind, "convex");
   EXPECT_DOUBLE_EQ(obstacles_[0].gamma_deg, 270.0);
   EXPECT_EQ(obstacles_[0].direction, 1);
+}
+
+TEST_F(MissionNodeTest, ForgedFarFutureTickNeitherEndsTheMissionNorStopsIt) {
+  const int64_t t0 = 42000000;
+  int k = 0;
+  for (; k < 25; ++k) Tick(t0 + k * 2000);  // mission time 0 to 48 ms
+  Tick(t0 + k * 2000 + 3600000000);         // forged: an hour ahead
+  EXPECT_FALSE(node_.done());               // before: the mission was over at once
+  EXPECT_EQ(node_.counters().rejected, 1);
+  const size_t before = teleops_.size();
+  for (; k <= 200 && !node_.done(); ++k) Tick(t0 + k * 2000);
+  // The forged tick moved the mission on by 100 ms: 148 ms, 102 ms before its end.
+  EXPECT_TRUE(node_.done());
+  EXPECT_EQ(teleops_.size(), before + 52);
+  for (size_t i = before; i + 1 < teleops_.size(); ++i) {
+    EXPECT_EQ(teleops_[i].utime, t0 + static_cast<int64_t>(i - 1) * 2000);
+    EXPECT_EQ(teleops_[i].deadman, i + 26 < teleops_.size()) << i;  // the end hold: stops
+  }
+  EXPECT_EQ(node_.counters().rejected, 1);
+}
+
+TEST_F(MissionNodeTest, RestartedTickClockContinuesTheMissionWhereItWas) {
+  const int64_t t0 = 42000000;
+  for (int k = 0; k <= 20; ++k) Tick(t0 + k * 2000);  // mission time 0 to 40 ms
+  for (int k = 0; k <= 40; ++k) Tick(k * 2000);       // a respawned simulator: from 0
+  ASSERT_EQ(teleops_.size(), 62u);
+  EXPECT_DOUBLE_EQ(teleops_[50].angular_speed_rad_s, 0.0);  // 98 ms
+  EXPECT_DOUBLE_EQ(teleops_[51].angular_speed_rad_s, 0.2);  // 100 ms
+  EXPECT_EQ(teleops_[51].utime, 30 * 2000);
+  EXPECT_EQ(node_.counters().rejected, 0);
 }
 
 TEST_F(MissionNodeTest, NothingIsPublishedAfterDone) {
