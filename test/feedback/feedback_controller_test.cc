@@ -188,11 +188,15 @@ TEST(FeedbackThesis, AppendixC2LawCorrectsTheRearPairProportionally) {
 // v_rear = q · v_front: the wind-up between the pairs grows with the speed
 // mismatch, and the pair torques differ by k·wind-up. The controller must remove
 // the fight whether the rear must turn slower (q < 1) or faster (q > 1).
-double ResidualFight(double q) {
+//
+// `forge`: a wheel state (tick 1000) and a set-point (tick 1500) an hour ahead come between
+// the real ones; the forged set-point is passed through as stale (counted by the node).
+double ResidualFight(double q, bool forge = false) {
   Config c = TestConfig();
   c.filter_hz = 20.0;
   FeedbackController fb(c);
   const double k_nm_per_m = 40.0 / 0.03;  // 40 N m/rad drivetrain at r = 30 mm
+  const int64_t hour_us = 3600000000;
   double windup_m = 0.0;
   double fight = 0.0;
   Status st;
@@ -202,6 +206,17 @@ double ResidualFight(double q) {
     windup_m += (out.speed_m_s[3] - q * out.speed_m_s[0]) * kTickUs * 1e-6;
     const double half = 0.5 * k_nm_per_m * windup_m;
     fb.OnWheelState(State(k, {1.0 - half, 1.0 - half, 1.0 + half, 1.0 + half}));
+    if (forge && k == 1000) {
+      WheelState forged = State(k, {3.0, 3.0, -3.0, -3.0});
+      forged.utime += hour_us;
+      fb.OnWheelState(forged);
+    }
+    if (forge && k == 1500) {
+      WheelSetpoints forged = Plan(k, -0.05);
+      forged.utime += hour_us;
+      fb.Step(forged, &st);
+      EXPECT_EQ(st.reason, "stale");
+    }
     out = fb.Step(Plan(k, 0.01), &st);
     if (k > 2000) fight = std::max(fight, std::abs(half));
   }
@@ -214,6 +229,13 @@ TEST(FeedbackDefault, ClosedLoopRemovesTheFightWhenTheRearMustTurnSlower) {
 
 TEST(FeedbackDefault, ClosedLoopRemovesTheFightWhenTheRearMustTurnFaster) {
   EXPECT_LT(ResidualFight(2.0), TestConfig().margin_nm);
+}
+
+// Not wedged by one forged time: the dt of the filter and of the set-points comes from
+// consecutive utimes and resynchronises at the next real message (common/tick_clock.h).
+TEST(FeedbackDefault, ClosedLoopRemovesTheFightAfterAForgedFarFutureStateAndSetpoint) {
+  EXPECT_LT(ResidualFight(0.375, true), TestConfig().margin_nm);
+  EXPECT_LT(ResidualFight(2.0, true), TestConfig().margin_nm);
 }
 
 }  // namespace

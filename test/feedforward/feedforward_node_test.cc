@@ -140,6 +140,71 @@ TEST_F(NodeTest, ScriptedConvexCrossingOverMemqCommandsTheMotorRatioEveryTick) {
   EXPECT_EQ(node_->counters().rejected, 0);
 }
 
+// Not wedged by one forged time: dt comes from consecutive plan utimes (common/tick_clock.h)
+// and each plan takes the wheel state of its own tick. The forged plan repeats the seq of the
+// real one after it, which the join takes for a restarted tick source (common/tick_join.h):
+// that real plan is handed over with the next one.
+TEST_F(NodeTest, ForgedFarFuturePlanMidCrossingCostsOnlyItsOwnOutput) {
+  const auto table = kin::ConfigurationTable::Build(
+      kin::OffsetPath(kin::ProfileFromSpec("convex:270"), 0.030), 0.050, 1e-4);
+  Announce("convex", 270, 0.005);
+  const double v = 0.01;
+  const int64_t hour_us = 3600000000;
+  std::vector<double> q_motor{0.0};  // by seq
+  auto plan = [&](int64_t seq, int64_t utime, double speed) {
+    occ::wheel_speeds_t p{};
+    p.seq = seq;
+    p.utime = utime;
+    p.enable = true;
+    for (double& x : p.speed_m_s) x = speed;
+    lcm_.publish(channel::kWheelPlan, &p);
+    Drain();
+  };
+  for (double s = -0.005; s < table.rows().back().s_front_m + 0.005; s += v * 0.002) {
+    const kin::Configuration c = table.At(s);
+    const int64_t seq = static_cast<int64_t>(q_motor.size());
+    q_motor.push_back(c.q_motor);
+    const int64_t utime = 1000000 + 2000 * seq;
+    if (seq == 400) plan(seq, utime + hour_us, -0.05);  // forged, mid-crossing
+    occ::wheel_state_t st{};
+    st.seq = seq;
+    st.utime = utime;
+    for (int i = 0; i < 4; ++i) {
+      st.angle_rad[i] = IsFront(i) ? c.motor_front_rad : c.motor_rear_rad;
+      st.valid[i] = true;
+    }
+    lcm_.publish(channel::kWheelState, &st);
+    Drain();
+    plan(seq, utime, v);
+  }
+  const int64_t last = static_cast<int64_t>(q_motor.size()) - 1;
+  ASSERT_EQ(out_.size(), static_cast<size_t>(last) + 1);  // every real plan, and the forged
+  int64_t seq = 0;
+  int active_before = 0, active_after = 0;  // real plans of the crossing, around the forged one
+  for (size_t j = 0; j < out_.size(); ++j) {
+    if (out_[j].utime > hour_us) {
+      EXPECT_EQ(status_[j].seq, 400);
+      continue;
+    }
+    ASSERT_EQ(out_[j].seq, ++seq);  // in order, none lost
+    ASSERT_EQ(out_[j].utime, 1000000 + 2000 * seq);
+    if (!status_[j].active) continue;
+    ++(seq < 400 ? active_before : active_after);
+    const auto& o = out_[j].speed_m_s;
+    for (double x : o) ASSERT_LE(x, v * (1 + 1e-12));
+    const double q = q_motor[seq];
+    const double err = q <= 1 ? std::abs(o[3] / o[0] - q) : std::abs(o[0] / o[3] - 1 / q);
+    ASSERT_LE(err, 1e-6) << "seq " << seq;
+  }
+  EXPECT_EQ(seq, last);
+  EXPECT_GT(active_before, 50);
+  EXPECT_GT(active_after, 50);
+  // The forged plan found no wheel state within the timeout of its time: passed through,
+  // counted stale.
+  EXPECT_EQ(node_->counters().stale, 1);
+  EXPECT_EQ(node_->counters().rejected, 0);
+}
+
 TEST(FeedforwardConfig, ShippedFileLoads) {
   const RobotConfig robot = LoadRobotConfig("config/robot.yaml");
   const FeedforwardConfig c = LoadConfig("config/feedforward.yaml", robot);
