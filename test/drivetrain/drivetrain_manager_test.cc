@@ -1,4 +1,5 @@
-// Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering.
+// Drivetrain manager: speed/acceleration/jerk limits, stale set-point hold, ordering, forged
+// far-future times, drive hold.
 #include "drivetrain/drivetrain_manager.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/motor_status.h"
+#include "common/tick_clock.h"
 
 namespace occ::drivetrain {
 namespace {
@@ -168,6 +171,182 @@ TEST(DrivetrainManager, DisabledSetpointRampsToZeroThenDisablesTheDrives) {
   }
   EXPECT_EQ(r.command->velocity_rad_s[0], 0.0);
   EXPECT_FALSE(r.command->enable);
+}
+
+constexpr int64_t kHourUs = 3600000000;
+
+// Drives at `speed` from tick `from` to tick `to` (exclusive), one set-point per tick.
+// Returns how many set-points gave a command that follows them (enabled, not a hold).
+int DriveTicks(DrivetrainManager& dm, int64_t from, int64_t to, double speed) {
+  int followed = 0;
+  for (int64_t k = from; k < to; ++k) {
+    const TickResult t = dm.OnMotorState(Tick(k));
+    const SetpointResult r = dm.OnSetpoint(Setpoint(k, speed));
+    if (!t.hold_command && r.command && r.command->enable) ++followed;
+  }
+  return followed;
+}
+
+double Motor(double rim_speed_m_s) { return rim_speed_m_s / 0.03 * 264.0; }
+
+TEST(DrivetrainManager, FarFutureTickCostsOnlyThatTickAndTheRealTicksStartANewEpoch) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  MotorState forged = Tick(100);
+  forged.utime += kHourUs;
+  const TickResult f = dm.OnMotorState(forged);
+  ASSERT_TRUE(f.hold_command);  // the forged tick itself: the set-points look an hour old
+  EXPECT_FALSE(f.new_epoch);
+  // The real ticks are an hour behind it: a new epoch, not "stale" for an hour.
+  const TickResult t = dm.OnMotorState(Tick(100));
+  EXPECT_TRUE(t.new_epoch);
+  EXPECT_FALSE(t.hold_command);
+  SetpointResult r = dm.OnSetpoint(Setpoint(100, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
+  EXPECT_EQ(r.event, HoldEvent::kLeft);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);  // from rest
+  EXPECT_EQ(DriveTicks(dm, 101, 200, 0.02), 99);
+  r = dm.OnSetpoint(Setpoint(200, 0.02));
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontLeft], Motor(0.02), 1e-9);
+}
+
+TEST(DrivetrainManager, SlightlyOlderTickIsNoNewEpoch) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  MotorState older = Tick(99);
+  older.utime -= kMaxFutureUs;  // at the bound: the newest tick stays the newest
+  const TickResult t = dm.OnMotorState(older);
+  EXPECT_FALSE(t.new_epoch);
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(DriveTicks(dm, 100, 110, 0.02), 10);
+}
+
+TEST(DrivetrainManager, RestartedTickSourceStartsANewEpochFromRest) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  // A respawned simulator: utime (and seq) from 0 again, 5 s behind.
+  MotorState restart = Tick(0);
+  restart.utime = 0;
+  const TickResult t = dm.OnMotorState(restart);
+  EXPECT_TRUE(t.new_epoch);
+  EXPECT_EQ(t.event, HoldEvent::kEntered);
+  EXPECT_TRUE(dm.holding());
+  WheelSetpoints sp = Setpoint(0, 0.02);
+  sp.utime = 0;
+  const SetpointResult r = dm.OnSetpoint(sp);
+  ASSERT_TRUE(r.command);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);
+}
+
+TEST(DrivetrainManager, FarFutureSetpointIsRejectedAndTheRealStreamGoesOn) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  WheelSetpoints forged = Setpoint(100, -0.05);
+  forged.utime += kHourUs;
+  const SetpointResult f = dm.OnSetpoint(forged);
+  EXPECT_FALSE(f.command);
+  EXPECT_TRUE(f.future);
+  EXPECT_FALSE(f.stale);
+  // Not taken: the real set-points are still newer, and follow on without a hold.
+  EXPECT_EQ(DriveTicks(dm, 100, 200, 0.02), 100);
+  const SetpointResult r = dm.OnSetpoint(Setpoint(200, 0.02));
+  EXPECT_NEAR(r.command->velocity_rad_s[kFrontLeft], Motor(0.02), 1e-9);
+  // At the bound it is taken: a set-point may be a little ahead of the newest tick.
+  WheelSetpoints ahead = Setpoint(199, 0.02);  // tick 199 is the newest
+  ahead.utime += kMaxFutureUs;
+  EXPECT_TRUE(dm.OnSetpoint(ahead).command);
+}
+
+TEST(DrivetrainManager, FarFutureSetpointBeforeTheFirstTickIsForgottenAtIt) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  WheelSetpoints forged = Setpoint(0, -0.05);
+  forged.utime += kHourUs;
+  dm.OnSetpoint(forged);  // no tick to judge it against yet
+  EXPECT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+}
+
+MotorState TickWithStatus(int64_t k, int drive, int32_t status) {
+  MotorState m = Tick(k);
+  m.status[drive] = status;
+  return m;
+}
+
+TEST(DrivetrainManager, FaultedDriveHoldsAllFourAtZeroUntilAllAreUsableThenResumesFromRest) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  ASSERT_EQ(DriveTicks(dm, 0, 100, 0.02), 100);
+  int64_t k = 100;
+  const int32_t faulted = motor_status::kOperationEnabled | motor_status::kFault;
+  TickResult t = dm.OnMotorState(TickWithStatus(k, kRearRight, faulted));
+  ASSERT_TRUE(t.hold_command);
+  EXPECT_FALSE(t.hold_command->enable);
+  EXPECT_EQ(t.hold_command->seq, k);
+  for (double v : t.hold_command->velocity_rad_s) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(t.drive_event, HoldEvent::kEntered);
+  EXPECT_EQ(t.unusable_drives, 1u << kRearRight);
+  EXPECT_FALSE(t.setpoint_stale);
+  SetpointResult r = dm.OnSetpoint(Setpoint(k, 0.02));
+  EXPECT_FALSE(r.command);
+  EXPECT_TRUE(r.drives_held);
+  EXPECT_TRUE(dm.holding());
+  // Held for as long as the drive is faulted; the set-points stay fresh meanwhile.
+  for (++k; k < 150; ++k) {
+    t = dm.OnMotorState(TickWithStatus(k, kRearRight, faulted));
+    ASSERT_TRUE(t.hold_command) << k;
+    EXPECT_EQ(t.drive_event, HoldEvent::kNone);
+    EXPECT_FALSE(t.setpoint_stale) << k;
+    EXPECT_FALSE(dm.OnSetpoint(Setpoint(k, 0.02)).command) << k;
+  }
+  t = dm.OnMotorState(Tick(k));
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(t.drive_event, HoldEvent::kLeft);
+  EXPECT_FALSE(dm.holding());
+  r = dm.OnSetpoint(Setpoint(k, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
+  EXPECT_LT(std::abs(r.command->velocity_rad_s[kFrontLeft]), Motor(0.02) * 0.01);  // from rest
+  dm.OnMotorState(Tick(++k));
+  r = dm.OnSetpoint(Setpoint(k, 0.02));
+  EXPECT_GT(r.command->velocity_rad_s[kFrontLeft], 0.0);
+  EXPECT_LT(r.command->velocity_rad_s[kFrontLeft], Motor(0.02) * 0.05);  // ramping up
+}
+
+TEST(DrivetrainManager, EveryReasonADriveIsNotUsableHoldsAllFour) {
+  using namespace motor_status;
+  for (const int32_t status : {kOperationEnabled | kFault, kOperationEnabled | kHeartbeatLost,
+                               kOperationEnabled | kNoData, kQuickStop, kNotReady | kNoData, 0}) {
+    DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+    ASSERT_EQ(DriveTicks(dm, 0, 10, 0.02), 10);
+    const TickResult t = dm.OnMotorState(TickWithStatus(10, kFrontRight, status));
+    ASSERT_TRUE(t.hold_command) << status;
+    EXPECT_EQ(t.unusable_drives, 1u << kFrontRight) << status;
+    EXPECT_FALSE(dm.OnSetpoint(Setpoint(10, 0.02)).command) << status;
+  }
+}
+
+TEST(DrivetrainManager, DrivesNotYetEnabledAtStartUpHold) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  MotorState booting = Tick(0);
+  booting.status.fill(motor_status::kNotReady | motor_status::kNoData);  // the bridge booting
+  const TickResult t = dm.OnMotorState(booting);
+  ASSERT_TRUE(t.hold_command);
+  EXPECT_EQ(t.unusable_drives, 0xfu);
+  EXPECT_FALSE(dm.OnSetpoint(Setpoint(0, 0.02)).command);
+}
+
+// The simulator reports Operation Enabled only while commanded enabled, and nothing at all
+// before the first command and after one with enable = false: all four disabled together,
+// none failed. Holding there would keep its drives disabled for ever.
+TEST(DrivetrainManager, AllFourDrivesReportingNoStatusBitAreDisabledNotFailed) {
+  DrivetrainManager dm(Config(), ModelFromRobot(RobotConfig{}));
+  MotorState disabled = Tick(0);
+  disabled.status.fill(0);
+  const TickResult t = dm.OnMotorState(disabled);
+  EXPECT_FALSE(t.hold_command);
+  EXPECT_EQ(t.unusable_drives, 0u);
+  const SetpointResult r = dm.OnSetpoint(Setpoint(0, 0.02));
+  ASSERT_TRUE(r.command);
+  EXPECT_TRUE(r.command->enable);
 }
 
 TEST(DrivetrainConfig, ShippedConfigLoads) {
