@@ -24,3 +24,9 @@ add_test(NAME replay_refuses_crafted_run_folder
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(replay_refuses_crafted_run_folder PROPERTIES LABELS integration TIMEOUT 60
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# Every ./occ command answers --help with its own options and no side effect.
+add_test(NAME occ_every_command_answers_help
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/occ_help_test.sh)
+set_tests_properties(occ_every_command_answers_help PROPERTIES TIMEOUT 300
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
