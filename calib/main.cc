@@ -207,6 +207,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     return Calibrate(flags);
+  } catch (const occ::ConfigError& e) {
+    std::cerr << "occ_calibrate: error: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "occ_calibrate: error: " << e.what() << "\n";
     return 1;

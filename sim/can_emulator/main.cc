@@ -23,6 +23,7 @@
 #include "can_emulator/plant_factory.h"
 #include "canopen/can_socket.h"
 #include "canopen/local_bus.h"
+#include "common/config.h"
 #include "common/node.h"
 #include "motor_bridge/motor_bridge_config.h"
 
@@ -236,6 +237,9 @@ int main(int argc, char** argv) {
   }
   try {
     return occ::can_emulator::Run(flags);
+  } catch (const occ::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

@@ -252,6 +252,9 @@ int main(int argc, char** argv) {
       spdlog::warn("mlockall failed: running with pageable memory");
     }
     return Run(config, flags);
+  } catch (const occ::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

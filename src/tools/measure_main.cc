@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
     } else {
       std::ofstream(out) << json;
     }
+  } catch (const occ::ConfigError& e) {
+    std::fprintf(stderr, "occ_measure: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "occ_measure: %s\n", e.what());
     return 1;
