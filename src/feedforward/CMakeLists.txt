@@ -4,3 +4,4 @@ occ_library(occ_feedforward_lib
   DEPS occ_kinematics occ_common)
 occ_executable(occ_feedforward SOURCES main.cc DEPS occ_feedforward_lib CLI11::CLI11)
 occ_executable(occ_bench_feedforward SOURCES bench_feedforward.cc DEPS occ_feedforward_lib CLI11::CLI11)
+occ_executable(occ_announce SOURCES announce_main.cc DEPS occ_feedforward_lib CLI11::CLI11)
