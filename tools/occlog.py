@@ -21,6 +21,7 @@ CHANNEL_TYPES = {
     "OCC_HEALTH": "health_t",
     "OCC_SIM_TRUTH": "sim_truth_t",
     "OCC_CAN_STATUS": "can_status_t",
+    "OCC_ESTOP": "estop_t",
 }
 
 

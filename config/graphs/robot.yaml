@@ -8,9 +8,12 @@ vars:
   # The drives' bus: can0 on the robot; local:NAME drives occ_can_emulator --interface
   # local:NAME instead (the graph tests, a bench without a CAN adapter).
   CAN_INTERFACE: can0
+  # Keeps an engaged e-stop (./occ estop, the gamepad's, the keyboard's) across restarts of
+  # the bridge and of the graph, until its holder releases it.
+  ESTOP_LATCH: ${REPO}/out/estop.latch
 nodes:
   - name: motor_bridge
-    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml --interface ${CAN_INTERFACE}
+    command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml --interface ${CAN_INTERFACE} --estop-latch ${ESTOP_LATCH}
     host: robot
     restart: always
     required: true  # its failure stops the graph: the drives' heartbeat then stops them

@@ -20,6 +20,7 @@ inline constexpr int32_t kCommandStale = 1 << 6;      // watchdog: no fresh comm
 inline constexpr int32_t kNotReady = 1 << 7;          // boot/configuration not finished
 inline constexpr int32_t kNoData = 1 << 8;            // no process data since the last tick
 inline constexpr int32_t kBusError = 1 << 9;          // bridge's CAN controller off/passive
+inline constexpr int32_t kEstop = 1 << 10;            // an operator's e-stop holds the drive
 
 inline bool Usable(int32_t s) {
   return (s & kOperationEnabled) && !(s & (kFault | kHeartbeatLost | kNoData));

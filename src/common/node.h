@@ -30,6 +30,7 @@ inline constexpr const char* kFbStatus = "OCC_FB_STATUS";
 inline constexpr const char* kHealth = "OCC_HEALTH";
 inline constexpr const char* kSimTruth = "OCC_SIM_TRUTH";
 inline constexpr const char* kCanStatus = "OCC_CAN_STATUS";
+inline constexpr const char* kEstop = "OCC_ESTOP";
 }  // namespace channel
 
 // Default used when neither --lcm-url nor LCM_DEFAULT_URL is set: loopback only

@@ -21,9 +21,11 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "motor_bridge/estop_latch.h"
 #include "motor_bridge/motor_bridge.h"
 #include "motor_bridge/motor_bridge_config.h"
 #include "motor_bridge/motor_bridge_lcm.h"
+#include "occ/estop_t.hpp"
 
 namespace occ::motor_bridge {
 namespace {
@@ -32,6 +34,7 @@ struct Flags {
   std::string config = "config/motor_bridge.yaml";
   std::string robot = "config/robot.yaml";
   std::string interface;
+  std::string estop_latch;
   bool virtual_bus = false;
   double rate_hz = 0.0;
   bool allow_overload = false;
@@ -124,6 +127,34 @@ void LogRejects(const MotorBridge& bridge, CommandRejects* before) {
   *before = r;
 }
 
+void LoadLatch(const std::string& path, MotorBridge* bridge) {
+  if (path.empty()) return;
+  for (const std::string& holder : LoadEstopLatch(path)) bridge->OnEstop(holder, true);
+  if (bridge->estop_engaged()) {
+    spdlog::warn("e-stop latched by {} (from {}): drives stay stopped until they release it",
+                 bridge->estop_holders(), path);
+  }
+}
+
+// An operator's estop_t: applied, written to the latch file (if any), logged.
+void HandleEstop(const occ::estop_t& m, const std::string& latch, MotorBridge* bridge) {
+  const bool was = bridge->estop_engaged();
+  if (!bridge->OnEstop(m.source, m.engaged)) {
+    spdlog::warn("e-stop release from '{}' refused: held by '{}'", m.source,
+                 bridge->estop_holders());
+    return;
+  }
+  try {
+    if (!latch.empty()) SaveEstopLatch(latch, bridge->estop_holder_list());
+  } catch (const std::exception& e) {  // the e-stop still holds, in memory
+    spdlog::error("{}", e.what());
+  }
+  if (bridge->estop_engaged() != was || m.engaged) {
+    spdlog::warn("e-stop {} by '{}' ({}): held by '{}'", m.engaged ? "ENGAGED" : "released",
+                 m.source, m.reason, bridge->estop_holders());
+  }
+}
+
 int Run(const MotorBridgeConfig& config, const Flags& flags) {
   const std::unique_ptr<canopen::FrameTransport> bus = OpenBus(config);
   canopen::FrameTransport& socket = *bus;
@@ -137,6 +168,10 @@ int Run(const MotorBridgeConfig& config, const Flags& flags) {
                                 ++health.received;
                                 if (!bridge.OnCommand(FromLcm(m), MonotonicUs())) ++health.rejected;
                               });
+  LoadLatch(flags.estop_latch, &bridge);
+  Subscribe<occ::estop_t>(lcm, channel::kEstop, 16, [&](const occ::estop_t& m) {
+    HandleEstop(m, flags.estop_latch, &bridge);
+  });
   PeriodicTimer timer(config.rate_hz);
   std::atomic<bool>& stop = InstallStopSignals();
   const int64_t status_period_us = static_cast<int64_t>(1e6 / config.status_rate_hz);
@@ -183,8 +218,11 @@ int Run(const MotorBridgeConfig& config, const Flags& flags) {
       next_status_us = now + status_period_us;
       LogDriveChanges(bridge.status(), &reported);
       LogRejects(bridge, &rejects_reported);
-      health.ready = bridge.AllRunning();
-      health.state = health.ready ? "running" : "starting/degraded";
+      // Under an e-stop the bridge works as it should with the drives held: ready once booted.
+      health.ready = bridge.estop_engaged() ? bridge.AllBooted() : bridge.AllRunning();
+      health.state = bridge.estop_engaged() ? "E-STOP by " + bridge.estop_holders()
+                     : health.ready         ? "running"
+                                            : "starting/degraded";
       health.stale = 0;
       const occ::can_status_t can_status = ToLcm(bridge.status(), config.interface, now);
       lcm.publish(channel::kCanStatus, &can_status);
@@ -211,6 +249,9 @@ int main(int argc, char** argv) {
   app.add_option("--interface", flags.interface,
                  "CAN interface (overrides the config); local:NAME: a bus to occ_can_emulator "
                  "--interface local:NAME in this network namespace");
+  app.add_option("--estop-latch", flags.estop_latch,
+                 "file that keeps an engaged e-stop across restarts of the bridge (the robot "
+                 "graph: the run folder); without it the latch lives in memory");
   app.add_flag("--virtual-bus", flags.virtual_bus,
                "vcan: skip bitrate, restart-ms and state calls (libsocketcan)");
   app.add_option("--rate-hz", flags.rate_hz, "CAN cycle rate (overrides the config)");

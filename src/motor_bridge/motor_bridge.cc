@@ -168,6 +168,13 @@ bool MotorBridge::CommandFresh(int64_t now_us) const {
   return now_us - command_us_ <= static_cast<int64_t>(config_.watchdog_ms * 1000);
 }
 
+bool MotorBridge::AllBooted() const {
+  for (const Drive& d : drives_) {
+    if (d.phase != DrivePhase::kRunning) return false;
+  }
+  return true;
+}
+
 bool MotorBridge::AllRunning() const {
   for (const Drive& d : drives_) {
     if (d.phase != DrivePhase::kRunning ||
@@ -339,13 +346,14 @@ bool MotorBridge::MayResetFault(Drive& d, int64_t now_us) {
 }
 
 uint16_t MotorBridge::Controlword(Drive& d, cia402::State state, bool fresh, int64_t now_us) {
-  const bool stop =
-      d.emcy_stop || (!fresh && config_.watchdog_action == WatchdogAction::kQuickStop);
+  const bool stop = d.emcy_stop || estop_engaged() ||
+                    (!fresh && config_.watchdog_action == WatchdogAction::kQuickStop);
   if (stop &&
       (state == cia402::State::kOperationEnabled || state == cia402::State::kQuickStopActive)) {
     return cia402::cw::kQuickStop;
   }
-  const uint16_t cw = cia402::NextControlword(state, !d.emcy_stop, d.controlword);
+  const uint16_t cw =
+      cia402::NextControlword(state, !d.emcy_stop && !estop_engaged(), d.controlword);
   if (cw != cia402::cw::kFaultReset) return cw;
   if (!MayResetFault(d, now_us)) return cia402::cw::kDisableVoltage;
   ++status_.drives[IndexOf(d.node)].fault_resets;
@@ -357,7 +365,8 @@ void MotorBridge::SendRpdo(Drive& d, int index, int64_t now_us) {
   const bool fresh = CommandFresh(now_us);
   const uint16_t cw = Controlword(d, state, fresh, now_us);
   const bool follow = state == cia402::State::kOperationEnabled &&
-                      cw == cia402::cw::kEnableOperation && fresh && command_.enable;
+                      cw == cia402::cw::kEnableOperation && fresh && command_.enable &&
+                      !estop_engaged();
   const int32_t target =
       follow ? config_.units.VelocityToCounts(command_.velocity_rad_s[index]) : 0;
   d.controlword = cw;
@@ -419,6 +428,7 @@ MotorState MotorBridge::Tick(int64_t now_us) {
     }
     if (!d.fresh_tpdo) bits |= motor_status::kNoData;
     if (bus_off_) bits |= motor_status::kBusError;
+    if (estop_engaged()) bits |= motor_status::kEstop;
     s.status[i] = bits;
     d.fresh_tpdo = false;
   }
@@ -437,6 +447,29 @@ MotorState MotorBridge::Tick(int64_t now_us) {
   Send(canopen::MakeSync());
   Flush();
   return s;
+}
+
+bool MotorBridge::OnEstop(const std::string& source, bool engaged) {
+  // Any engage takes effect; the name is only made printable and short (it is a line of
+  // the latch file), and a release must then give the same name.
+  std::string who = source.substr(0, 64);
+  for (char& c : who) c = (c < 0x20 || c > 0x7e || c == ',') ? '?' : c;
+  if (who.empty()) who = "?";
+  if (engaged) {
+    estop_holders_.insert(who);
+    return true;
+  }
+  if (estop_holders_.erase(who) == 0) {
+    ++estop_refused_;
+    return false;
+  }
+  return true;
+}
+
+std::string MotorBridge::estop_holders() const {
+  std::string out;
+  for (const std::string& h : estop_holders_) out += (out.empty() ? "" : ",") + h;
+  return out;
 }
 
 void MotorBridge::Shutdown() {

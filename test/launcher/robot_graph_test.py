@@ -16,6 +16,13 @@ occ_launch config/graphs/base_station.yaml with TELEOP=mission.
      ramped out by planar control, by design); driving resumes after each. The stop is a
      standstill (< 5 rad/s motor, 0.6 mm/s rim): the command to stop plus the drives'
      braking of the robot's physics.
+  3. estop: while driving on, ./occ estop from the base station. Checked: the bridge's ticks
+     show the e-stop on all four drives within one tick of its arrival (the standstill time,
+     the drives' quick-stop ramp, is printed); the drives stay stopped, with the base station
+     still commanding, through a restart of the robot graph and a SIGKILL of the respawned
+     bridge (the latch file), and through a release by another source (refused); the
+     holder's release drives again; the recordings hold the three e-stop messages and the
+     bridge's "E-STOP" health.
 
 Times are CLOCK_MONOTONIC here and in the emulator. Prints one line per kill, a table of
 medians, and "ASSERT <name> PASS|FAIL: <measured, bound>" per check; exit 0 iff all pass.
@@ -245,10 +252,23 @@ def main():
                      # VM-friendly 100 Hz default.
                      "--timer-hz", "1000"], "emu.log")
     emu = Emulator(tmp / "emu.log")
-    robot = spawn(robot_ns, [str(binary / "occ_launch"), "config/graphs/robot.yaml",
-                             "--set", f"CAN_INTERFACE=local:{bus}", "--status-interval-s", "0",
-                             "--run-dir", str(tmp / "robot")], "robot.out")
-    robot_out = Output(tmp / "robot.out")
+    robots = []
+
+    def launch_robot(run):
+        """occ_launch robot.yaml in the robot's namespace, its run folder TMP/run."""
+        robots.append(spawn(robot_ns, [
+            str(binary / "occ_launch"), "config/graphs/robot.yaml",
+            "--set", f"CAN_INTERFACE=local:{bus}", "--set", f"ESTOP_LATCH={tmp / 'estop.latch'}",
+            "--status-interval-s", "0", "--run-dir", str(tmp / run)], run + ".out"))
+        return Output(tmp / (run + ".out"))
+
+    def relaunch_robot():
+        """Stops the robot graph as its operator would (SIGTERM) and starts it again."""
+        robots[-1].terminate()
+        robots[-1].wait(timeout=15)
+        return launch_robot("robot2")
+
+    robot_out = launch_robot("robot")
     t, _ = robot_out.wait_for("motor_bridge: ready after", 30.0)
     checks.append(("robot.ready", t is not None, "the motor bridge reports all drives enabled"))
 
@@ -282,14 +302,16 @@ def main():
                     kill_round(name, robot_out if name in ROBOT_NODES else b_out, emu, results)
             judge(results, checks)
             kills = results
+            estop_phase(binary, base_ns, emu, tmp, relaunch_robot, checks)
             b.terminate()
             b.wait(timeout=10)
     finally:
-        robot.terminate()
-        try:
-            robot.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            robot.kill()
+        for robot in robots:
+            robot.terminate()
+            try:
+                robot.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                robot.kill()
         for p in procs:
             if p.poll() is None:
                 p.terminate()
@@ -302,6 +324,8 @@ def main():
         # Phase 1 is the part of the recording before the first kill; the log has it all,
         # so the check takes the first mission's window from the commands' plateau.
         drive_check(build, split_first_drive(build, tmp), checks)
+    if (tmp / "robot2" / "run.lcmlog").exists():
+        estop_record_check(build, [tmp / run / "run.lcmlog" for run in ("robot", "robot2")], checks)
     if kills and (tmp / "robot" / "control.lcmlog").exists():
         epoch_check(build, tmp / "robot" / "control.lcmlog", kills, checks)
     failed = 0
@@ -311,6 +335,86 @@ def main():
     if os.environ.get("OCC_ROBOT_GRAPH_RESULTS"):
         write_results(os.environ["OCC_ROBOT_GRAPH_RESULTS"])
     return 1 if failed else 0
+
+
+def estop(binary, ns, *args):
+    """Runs occ_estop on the base station: (exit code, ticks after the first one seen, ms)."""
+    import re
+    import yaml
+
+    url = yaml.safe_load(open("config/graphs/robot.yaml"))["lcm_url"]
+    p = subprocess.run(["ip", "netns", "exec", ns, str(binary / "occ_estop"), "--lcm-url", url]
+                       + list(args), capture_output=True, text=True, timeout=10)
+    m = re.search(r"\(\+(\d+) ticks, ([0-9.]+) ms", p.stdout + p.stderr)
+    return p.returncode, m and int(m.group(1)), m and float(m.group(2))
+
+
+def moved_since(emu, t):
+    emu.poll()
+    return any(when >= t and what == "moving" for when, _, what in emu.events)
+
+
+def estop_phase(binary, base_ns, emu, tmp, relaunch_robot, checks):
+    """Phase 3: e-stop; latched through a restart of the robot graph, a SIGKILL of the
+    bridge and a foreign release; released by its holder. The base station drives on."""
+    deadline = now() + 10
+    while now() < deadline and not emu.moving():
+        time.sleep(0.05)
+    t0 = now()
+    rc, ticks, ms = estop(binary, base_ns)
+    stop = None
+    while now() < t0 + 2 and stop is None:
+        stop = emu.all_reach("stopped", t0)
+        time.sleep(0.01)
+    say(f"\ne-stop: shown by the bridge's tick +{ticks} ({ms} ms after sending), standstill "
+        f"{'-' if stop is None else f'{1e3 * (stop - t0):.0f}'} ms after it (quick-stop ramp)")
+    checks.append(("estop.one_tick", rc == 0 and ticks is not None and ticks <= 1,
+                   f"exit {rc}, shown from tick +{ticks} after the first tick seen, bound +1"))
+    checks.append(("estop.standstill", stop is not None, "every drive stopped after the e-stop"))
+    out = relaunch_robot()
+    t_ready, _ = out.wait_for("] motor_bridge: ready after ", 30.0)
+    time.sleep(1.0)
+    out.poll()
+    mark = len(out.lines)
+    subprocess.run(["kill", "-KILL", str(node_pid(out, "motor_bridge"))], check=False)
+    t_again, _ = out.wait_for("] motor_bridge: ready after ", 5.0, since=mark)
+    time.sleep(1.5)
+    latch = (tmp / "estop.latch").exists()
+    checks.append(("estop.latched_through_restarts", t_ready is not None and t_again is not None
+                   and not moved_since(emu, t0) and latch,
+                   f"graph restarted: {t_ready is not None}, bridge respawned: "
+                   f"{t_again is not None}, moved since the e-stop: {moved_since(emu, t0)}, "
+                   f"latch file: {latch}"))
+    rc_other, _, _ = estop(binary, base_ns, "--release", "--source", "keyboard", "--wait-s", "0.5")
+    time.sleep(0.5)
+    checks.append(("estop.foreign_release_refused", rc_other == 1 and not moved_since(emu, t0),
+                   f"exit {rc_other} (1 = not shown), moved: {moved_since(emu, t0)}"))
+    t_rel = now()
+    rc_rel, ticks_rel, _ = estop(binary, base_ns, "--release")
+    resume = None
+    while now() < t_rel + RESUME_LIMIT_S and resume is None:
+        resume = emu.all_reach("moving", t_rel)
+        time.sleep(0.02)
+    say(f"e-stop released: shown from tick +{ticks_rel}, moving again "
+        f"{'-' if resume is None else f'{1e3 * (resume - t_rel):.0f}'} ms after the release")
+    checks.append(("estop.released", rc_rel == 0 and resume is not None
+                   and not (tmp / "estop.latch").exists(),
+                   f"exit {rc_rel}, moving again: {resume is not None}, latch file left: "
+                   f"{(tmp / 'estop.latch').exists()}"))
+
+
+def estop_record_check(build, logs, checks):
+    """The recordings hold the operator's e-stop messages and the bridge's E-STOP health."""
+    msgs, health = [], 0
+    for log in logs:
+        for channel, _, msg in occlog.read_log(log, build, channels={"OCC_ESTOP", "OCC_HEALTH"}):
+            if channel == "OCC_ESTOP":
+                msgs.append((msg.source, msg.engaged))
+            elif msg.node == "motor_bridge" and msg.state.startswith("E-STOP by cli"):
+                health += 1
+    expected = [("cli", True), ("keyboard", False), ("cli", False)]
+    checks.append(("estop.recorded", msgs == expected and health > 0,
+                   f"OCC_ESTOP messages {msgs}, {health} E-STOP health messages"))
 
 
 def split_first_drive(build, tmp):
