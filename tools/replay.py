@@ -21,8 +21,14 @@ channels a replay plays and compares with occ_record, whose queue holds seconds 
 the recorded run and for the replay's own recording; runs recorded before it have
 inputs.lcmlog (the inputs only) or only run.lcmlog. --inputs names another log to play.
 
+Every log it reads (the run's, the one it plays, the replay's own recording) is checked
+whole first (tools/occlog.py check_log): a damaged one (truncated, a broken sync word, a
+length running into the next event) stops it with an error naming the file, the event and
+its byte offset, and no verdict.
+
 Usage: ./occ replay RUN_DIR_OR_LOG [--inputs LOG] [--speed S] [--out DIR]
-Exit: 0 identical, 1 different, 2 bad input, 3 the recording lost inputs (record again).
+Exit: 0 identical, 1 different or a damaged log, 2 bad input, 3 the recording lost inputs
+(record again).
 """
 import argparse
 import json
@@ -181,7 +187,21 @@ def compare(original, replayed):
     return compared, missing, None
 
 
-def main():
+def damaged(error):
+    """A damaged or unreadable log (occlog.LogDamaged names the file, event and byte offset)
+    fails the replay with exit 1, as a run that failed (README, exit codes): nothing is
+    replayed from it, and no verdict is given on what could be read of it."""
+    print(f"occ replay: error: {error}", file=sys.stderr)
+    return 1
+
+
+def check_logs(logs):
+    """Raises occlog.LogDamaged (or OSError) for the first damaged log of `logs`."""
+    for log in dict.fromkeys(logs):  # each once, in order
+        occlog.check_log(log)
+
+
+def parse_args():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("run", help="run folder (with run.json and run.lcmlog) or its run.lcmlog")
     p.add_argument("--inputs", help="log to play the inputs from (default: the run's log), e.g. "
@@ -190,8 +210,12 @@ def main():
     p.add_argument("--out", help="folder for the replay's logs (default RUN/replay)")
     p.add_argument("--build", default="build/default", help="build folder")
     p.add_argument("--lcm-bin", required=True, help="folder of the lcm wheel's binaries")
-    args = p.parse_args()
+    return p.parse_args()
 
+
+def locate(args):
+    """(run folder, its log, control nodes, log to compare, log to play), or the exit code
+    of a refusal (its message printed)."""
     run = Path(args.run)
     run_dir = run.parent if run.is_file() else run
     log = run if run.is_file() else run / "run.lcmlog"
@@ -217,7 +241,52 @@ def main():
     if not inputs.is_file():
         print(f"occ replay: no input log {inputs}", file=sys.stderr)
         return 2
-    lost = lost_inputs(inputs, args.build)
+    return run_dir, log, nodes, control, inputs
+
+
+def verdict(control, out, nodes, build):
+    """Compares the recorded outputs (`control`) with the replay's recording in `out` and
+    prints the verdict; returns the exit code. Every log of the replay is checked first."""
+    replay_logs = [f for f in (out / "run.lcmlog", out / "control.lcmlog") if f.is_file()]
+    try:
+        check_logs(replay_logs)
+        original, _ = by_seq(control, build)
+        replayed, nodes_health = by_seq(recording_of(out, out / "run.lcmlog"), build)
+    except (OSError, ValueError) as e:
+        return damaged(e)
+    compared, missing, first = compare(original, replayed)
+    print("[replay] the replayed nodes: " + "; ".join(
+        f"{n} dropped {h.dropped} stale {h.stale} rejected {h.rejected}"
+        for n, h in nodes_health.items() if n in nodes))
+    if first:
+        seq, channel, diff = first
+        print(f"[replay] DIFFERENT at tick seq {seq}, channel {channel}, {diff} "
+              f"({compared} ticks identical before it)")
+        return 1
+    total = compared + missing
+    if total == 0 or missing > 0.05 * total:
+        print(f"[replay] INCOMPLETE: {missing} of {total} ticks are not in the replay's recording "
+              f"(replay slower with --speed, or on a quieter machine)")
+        return 1
+    counts = ", ".join(f"{c} {len(original[c])}" for c in OUTPUTS if original[c])
+    print(f"[replay] identical: {compared} ticks, every output field equal ({counts}); "
+          f"{missing} ticks not in the replay's recording, not compared")
+    return 0
+
+
+def main():
+    args = parse_args()
+    found = locate(args)
+    if isinstance(found, int):
+        return found
+    run_dir, log, nodes, control, inputs = found
+    # Every log the replay reads is checked whole before anything is played or printed:
+    # lcm-logplayer stops quietly at damage, so a damaged input would replay as its prefix.
+    try:
+        check_logs([log, control, inputs])
+        lost = lost_inputs(inputs, args.build)
+    except (OSError, ValueError) as e:
+        return damaged(e)
     if lost:
         print(f"occ replay: {inputs} lost inputs, so the run cannot be reproduced (a recorder "
               f"drops messages on a busy machine: record again):\n  "
@@ -239,26 +308,7 @@ def main():
     if rc != 0:
         print(f"occ replay: the replay graph failed (exit {rc}); logs in {out}", file=sys.stderr)
         return 1
-    original, _ = by_seq(control, args.build)
-    replayed, nodes_health = by_seq(recording_of(out, out / "run.lcmlog"), args.build)
-    compared, missing, first = compare(original, replayed)
-    print("[replay] the replayed nodes: " + "; ".join(
-        f"{n} dropped {h.dropped} stale {h.stale} rejected {h.rejected}"
-        for n, h in nodes_health.items() if n in nodes))
-    if first:
-        seq, channel, diff = first
-        print(f"[replay] DIFFERENT at tick seq {seq}, channel {channel}, {diff} "
-              f"({compared} ticks identical before it)")
-        return 1
-    total = compared + missing
-    if total == 0 or missing > 0.05 * total:
-        print(f"[replay] INCOMPLETE: {missing} of {total} ticks are not in the replay's recording "
-              f"(replay slower with --speed, or on a quieter machine)")
-        return 1
-    counts = ", ".join(f"{c} {len(original[c])}" for c in OUTPUTS if original[c])
-    print(f"[replay] identical: {compared} ticks, every output field equal ({counts}); "
-          f"{missing} ticks not in the replay's recording, not compared")
-    return 0
+    return verdict(control, out, nodes, args.build)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,10 @@ For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlo
 Then summary.json and summary.md over all runs, with reductions against the run named
 by --baseline (default "uncontrolled").
 
+Every run's log is checked whole first (tools/occlog.py check_log): a damaged one (truncated,
+a broken sync word, a length running into the next event) stops the report before anything
+is measured or written, with an error naming the file, the event and its byte offset (exit 1).
+
 Usage: ./occ report RUN_DIR... [--out DIR] [--baseline NAME]
 """
 import argparse
@@ -21,6 +25,25 @@ import subprocess
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import occlog  # noqa: E402
+
+
+def check_logs(run_dirs):
+    """Checks the log of every run before any is measured: occ_measure ends a log at its
+    first damage, so a damaged one would be reported as its intact prefix. Prints the error
+    (file, event, byte offset) and returns 1, exit 1 as a run that failed (README, exit
+    codes); 0 when every log is whole."""
+    for run_dir in run_dirs:
+        try:
+            occlog.check_log(run_dir / "run.lcmlog")
+        except occlog.LogDamaged as e:
+            print(f"occ report: error: {e}", file=sys.stderr)
+            return 1
+        except OSError as e:
+            print(f"occ report: {run_dir}: {e}", file=sys.stderr)
+            return 1
+    return 0
 
 
 def find_track(run_info):
@@ -228,6 +251,8 @@ def main():
     p.add_argument("--build", default="build/default")
     p.add_argument("--no-plots", action="store_true")
     args = p.parse_args()
+    if check_logs([Path(r) for r in args.runs]):
+        return 1
     runs, references, by_track = {}, {}, {}
     for r in args.runs:
         run_dir = Path(r)
