@@ -30,3 +30,11 @@ add_test(NAME occ_every_command_answers_help
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/occ_help_test.sh)
 set_tests_properties(occ_every_command_answers_help PROPERTIES TIMEOUT 300
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# A damaged log (truncated, a broken sync word, a short payload) stops ./occ report and
+# ./occ replay with an error naming the file, the event and its byte offset: no verdict.
+add_test(NAME damaged_log_stops_report_and_replay
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python
+                 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_log_test.py ${PROJECT_BINARY_DIR})
+set_tests_properties(damaged_log_stops_report_and_replay PROPERTIES LABELS integration
+                     TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
