@@ -22,7 +22,24 @@ gamepad:
     scale_rad_s: -0.5         # full left deflection = 0.5 rad/s (front wheels at 80 mm/s)
     deadzone: 0.1
   deadman_button: BTN_TL      # left shoulder button: hold to move
+  # Operator actions on a press (src/teleop/operator_actions.h): concave_90, concave_135,
+  # convex_270, iprofile, cancel (the last announcement), estop, estop_release (only this
+  # gamepad's e-stop). A/B/Y/X, the right shoulder, Start and Back on an Xbox-style pad.
+  buttons:
+    BTN_SOUTH: concave_90
+    BTN_EAST: concave_135
+    BTN_NORTH: convex_270
+    BTN_WEST: iprofile
+    BTN_TR: cancel
+    BTN_START: estop
+    BTN_SELECT: estop_release
   reconnect_period_s: 1.0     # after an unplug, try to reopen the device this often
+
+# What the gamepad's buttons and the keyboard's keys 1-4 announce: the leading wheel's
+# distance to the edge the operator sees, and an I-profile's plate thickness.
+announce:
+  distance_m: 0.05
+  iprofile_size_m: 0.01
 
 keyboard:
   linear_step_m_s: 0.005

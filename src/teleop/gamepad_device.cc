@@ -55,7 +55,14 @@ std::unique_ptr<GamepadDevice> GamepadDevice::Open(const std::string& path,
     libevdev_free(dev);
     return nullptr;
   }
-  return std::unique_ptr<GamepadDevice>(new GamepadDevice(guard.Release(), dev, name));
+  std::unique_ptr<GamepadDevice> device(new GamepadDevice(guard.Release(), dev, name));
+  for (const auto& [code, action] : mapping.buttons) {
+    if (libevdev_has_event_code(dev, EV_KEY, static_cast<unsigned>(code))) continue;
+    const char* button = libevdev_event_code_get_name(EV_KEY, static_cast<unsigned>(code));
+    device->missing_ += (device->missing_.empty() ? "" : ", ") + std::string(ActionName(action)) +
+                        " (" + (button != nullptr ? button : "?") + ")";
+  }
+  return device;
 }
 
 GamepadDevice::~GamepadDevice() {

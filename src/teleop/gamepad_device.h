@@ -24,6 +24,8 @@ class GamepadDevice {
 
   int fd() const { return fd_; }
   const std::string& name() const { return name_; }
+  // Configured action buttons the device does not have ("" if none), e.g. "estop (BTN_START)".
+  const std::string& missing_buttons() const { return missing_; }
   // Feeds every pending event to `mapper`. Returns false if the device is gone.
   bool Drain(GamepadMapper* mapper);
 
@@ -32,6 +34,7 @@ class GamepadDevice {
   int fd_;
   libevdev* dev_;
   std::string name_;
+  std::string missing_;
 };
 
 }  // namespace occ::teleop

@@ -32,6 +32,9 @@ void GamepadMapper::OnEvent(int type, int code, int value) {
   } else if (type == EV_KEY && code == mapping_.deadman_button) {
     pending_deadman_ = value != 0;  // 1 = press, 2 = autorepeat, 0 = release
     if (pending_deadman_ && value == 1) dropped_ = false;
+  } else if (type == EV_KEY && value == 1 && mapping_.buttons.count(code)) {
+    const Action a = mapping_.buttons.at(code);
+    if (!dropped_ || a == Action::kEstop) pending_actions_.push_back(a);
   } else if (type == EV_SYN && code == SYN_DROPPED) {
     dropped_ = true;
     command_ = PadCommand{};
@@ -39,7 +42,15 @@ void GamepadMapper::OnEvent(int type, int code, int value) {
     command_.linear_speed_m_s = Axis(mapping_.linear);
     command_.angular_speed_rad_s = Axis(mapping_.angular);
     command_.deadman = pending_deadman_ && !dropped_;
+    actions_.insert(actions_.end(), pending_actions_.begin(), pending_actions_.end());
+    pending_actions_.clear();
   }
+}
+
+std::vector<Action> GamepadMapper::TakeActions() {
+  std::vector<Action> out;
+  out.swap(actions_);
+  return out;
 }
 
 void GamepadMapper::Reset() {
@@ -47,6 +58,8 @@ void GamepadMapper::Reset() {
   pending_deadman_ = false;
   dropped_ = false;
   command_ = PadCommand{};
+  pending_actions_.clear();
+  actions_.clear();
 }
 
 }  // namespace occ::teleop

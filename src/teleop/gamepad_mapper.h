@@ -7,6 +7,9 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
+
+#include "teleop/operator_actions.h"
 
 namespace occ::teleop {
 
@@ -17,9 +20,10 @@ struct AxisMapping {
 };
 
 struct GamepadMapping {
-  AxisMapping linear;      // -> linear_speed_m_s
-  AxisMapping angular;     // -> angular_speed_rad_s
-  int deadman_button = 0;  // EV_KEY code, e.g. BTN_TL; held = move
+  AxisMapping linear;             // -> linear_speed_m_s
+  AxisMapping angular;            // -> angular_speed_rad_s
+  int deadman_button = 0;         // EV_KEY code, e.g. BTN_TL; held = move
+  std::map<int, Action> buttons;  // EV_KEY code -> the operator action of a press
 };
 
 struct PadCommand {
@@ -43,6 +47,10 @@ class GamepadMapper {
   void OnEvent(int type, int code, int value);
   // The command of the last complete frame.
   PadCommand command() const { return command_; }
+  // The actions pressed (value 1) in the frames completed since the last call, in order.
+  // After a SYN_DROPPED, until the deadman is pressed again, only e-stops pass: libevdev's
+  // state replay reports held buttons as presses.
+  std::vector<Action> TakeActions();
   // Back to rest (device lost or reopened): the deadman needs a new press.
   void Reset();
 
@@ -55,6 +63,7 @@ class GamepadMapper {
   bool pending_deadman_ = false;
   bool dropped_ = false;
   PadCommand command_;
+  std::vector<Action> pending_actions_, actions_;
 };
 
 }  // namespace occ::teleop

@@ -34,6 +34,27 @@ std::string TranslateKeys(const std::string& bytes) {
   return out;
 }
 
+std::optional<Action> KeyAction(char key) {
+  switch (key) {
+    case '1':
+      return Action::kConcave90;
+    case '2':
+      return Action::kConcave135;
+    case '3':
+      return Action::kConvex270;
+    case '4':
+      return Action::kIProfile;
+    case 'c':
+      return Action::kCancel;
+    case 'e':
+      return Action::kEstop;
+    case 'R':
+      return Action::kRelease;
+    default:
+      return std::nullopt;
+  }
+}
+
 void KeyboardMapper::Step(double* value, double step, double max) {
   // Snap to the step grid so that repeated presses return exactly to zero.
   const double n = std::round((*value + step) / std::abs(step));

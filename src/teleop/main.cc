@@ -2,7 +2,8 @@
 //   in:  evdev device (--source gamepad), terminal (keyboard), YAML mission (mission)
 //   in:  OCC_WHEEL_STATE  wheel_state_t  the tick clock of missions (--clock ticks)
 //   out: OCC_TELEOP       teleop_t       v, omega, deadman; a stop when the source ends
-//   out: OCC_OBSTACLE     obstacle_t     a mission's obstacle announcements
+//   out: OCC_OBSTACLE     obstacle_t     a mission's or the operator's announcements
+//   out: OCC_ESTOP        estop_t        the operator's e-stop (gamepad, keyboard)
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -50,7 +51,7 @@ int RunMission(lcm::LCM& lcm, const occ::teleop::TeleopConfig& config, const Fla
 
 int RunGamepad(lcm::LCM& lcm, occ::teleop::TeleopConfig config, const Flags& flags) {
   if (!flags.device.empty()) config.gamepad.device = flags.device;
-  occ::teleop::GamepadNode node(lcm, config.gamepad);
+  occ::teleop::GamepadNode node(lcm, config.gamepad, config.announce);
   occ::teleop::LoopOptions options;
   options.period_us = PeriodUs(config);
   options.extra_fd = [&node] { return node.fd(); };
@@ -69,8 +70,12 @@ int RunKeyboard(lcm::LCM& lcm, const occ::teleop::TeleopConfig& config) {
   }
   std::fprintf(stderr,
                "w/s: faster/slower  a/d: turn left/right  x: straight  space: stop  "
-               "q: quit\r\n");
-  occ::teleop::KeyboardNode node(lcm, config.keyboard);
+               "q: quit\r\n"
+               "announce (%.2f m ahead): 1 concave 90  2 concave 135  3 convex 270  "
+               "4 I-profile  c: cancel it\r\n"
+               "e: E-STOP  R: release this keyboard's e-stop\r\n",
+               config.announce.distance_m);
+  occ::teleop::KeyboardNode node(lcm, config.keyboard, config.announce);
   occ::teleop::LoopOptions options;
   options.period_us = PeriodUs(config);
   options.extra_fd = [] { return STDIN_FILENO; };

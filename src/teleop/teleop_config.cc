@@ -27,12 +27,30 @@ AxisMapping ReadAxis(const ConfigReader& c, const std::string& scale_key, double
   return a;
 }
 
+// buttons: {BTN_SOUTH: concave_90, ...}: evdev button -> action; the deadman is not one.
+std::map<int, Action> ReadButtons(const ConfigReader& c, int deadman) {
+  std::map<int, Action> buttons;
+  for (const std::string& name : c.Keys()) {
+    const int code = libevdev_event_code_from_name(EV_KEY, name.c_str());
+    if (code < 0) c.Fail(name, "is not an evdev button name (e.g. BTN_SOUTH)");
+    if (code == deadman) c.Fail(name, "is the deadman button; it cannot also be an action");
+    const std::string action = c.GetString(name);
+    const std::optional<Action> a = ActionFromName(action);
+    if (!a) c.Fail(name, "value '" + action + "' is not an action (" + ActionNames() + ")");
+    buttons[code] = *a;
+  }
+  return buttons;
+}
+
 GamepadConfig ReadGamepad(const ConfigReader& c) {
   GamepadConfig g;
   g.device = c.GetString("device", g.device);
   g.mapping.linear = ReadAxis(c.Child("linear"), "scale_m_s", 1.0);
   g.mapping.angular = ReadAxis(c.Child("angular"), "scale_rad_s", 10.0);
   g.mapping.deadman_button = EventCode(c, "deadman_button", EV_KEY);
+  if (c.HasChild("buttons")) {
+    g.mapping.buttons = ReadButtons(c.Child("buttons"), g.mapping.deadman_button);
+  }
   g.reconnect_period_s =
       c.GetDouble("reconnect_period_s", g.reconnect_period_s, Range::Closed(0.05, 60.0));
   c.Finish();
@@ -49,8 +67,17 @@ KeyboardConfig ReadKeyboard(const ConfigReader& c) {
   return k;
 }
 
+AnnounceConfig ReadAnnounce(const ConfigReader& c) {
+  AnnounceConfig a;
+  a.distance_m = c.GetDouble("distance_m", a.distance_m, Range::Closed(0.0, 2.0));
+  a.iprofile_size_m = c.GetDouble("iprofile_size_m", a.iprofile_size_m, Range::Closed(1e-3, 0.5));
+  c.Finish();
+  return a;
+}
+
 TeleopConfig ReadConfig(const ConfigReader& c) {
   TeleopConfig t;
+  if (c.HasChild("announce")) t.announce = ReadAnnounce(c.Child("announce"));
   t.publish_rate_hz = c.GetDouble("publish_rate_hz", Range::Closed(1.0, 1000.0));
   t.gamepad = ReadGamepad(c.Child("gamepad"));
   t.keyboard = ReadKeyboard(c.Child("keyboard"));

@@ -1,4 +1,5 @@
-// config/teleop.yaml: publish rate, gamepad mapping, keyboard steps.
+// config/teleop.yaml: publish rate, gamepad mapping and action buttons, keyboard steps,
+// the operator's announcements.
 #pragma once
 
 #include <string>
@@ -18,6 +19,7 @@ struct TeleopConfig {
   double publish_rate_hz = 20.0;  // gamepad, keyboard and wall-clock missions
   GamepadConfig gamepad;
   KeyboardConfig keyboard;
+  AnnounceConfig announce;  // the gamepad's and keyboard's announcements
 };
 
 // Axis and button names are evdev names (ABS_Y, BTN_TL), resolved with libevdev.

@@ -10,6 +10,21 @@
 #include "teleop/teleop_lcm.h"
 
 namespace occ::teleop {
+namespace {
+
+// Publishes an action's messages and logs it; returns its text.
+std::string PublishAction(lcm::LCM& lcm, const ActionMessages& m) {
+  if (m.obstacle) lcm.publish(channel::kObstacle, &*m.obstacle);
+  if (m.estop) lcm.publish(channel::kEstop, &*m.estop);
+  if (m.estop && m.estop->engaged) {
+    spdlog::warn("teleop: {}", m.text);
+  } else {
+    spdlog::info("teleop: {}", m.text);
+  }
+  return m.text;
+}
+
+}  // namespace
 
 MissionNode::MissionNode(lcm::LCM& lcm, const Mission& mission)
     : lcm_(lcm), runner_(mission), source_("mission:" + mission.file) {
@@ -67,8 +82,8 @@ void MissionNode::Step(int64_t clock_us, int64_t utime, int64_t tick_seq) {
   done_ = step.done;
 }
 
-GamepadNode::GamepadNode(lcm::LCM& lcm, const GamepadConfig& config)
-    : lcm_(lcm), config_(config), mapper_(config.mapping) {
+GamepadNode::GamepadNode(lcm::LCM& lcm, const GamepadConfig& config, const AnnounceConfig& announce)
+    : lcm_(lcm), config_(config), mapper_(config.mapping), actions_("gamepad", announce) {
   // Ready from the start: without a device it works by sending stops (state says why).
   counters_.ready = true;
   counters_.state = "no device";
@@ -89,6 +104,10 @@ void GamepadNode::TryOpen(int64_t now_us) {
   }
   spdlog::info("teleop: gamepad '{}' on {}: hold the deadman button to drive", device_->name(),
                config_.device);
+  if (!device_->missing_buttons().empty()) {
+    spdlog::warn("teleop: gamepad '{}' has no button for {}: use ./occ estop or the keyboard",
+                 device_->name(), device_->missing_buttons());
+  }
   reported_missing_ = false;
   unplugged_ = false;
   counters_.state = "running";
@@ -97,7 +116,12 @@ void GamepadNode::TryOpen(int64_t now_us) {
 void GamepadNode::OnReadable() {
   if (!device_) return;
   ++counters_.received;
-  if (device_->Drain(&mapper_)) return;
+  const bool alive = device_->Drain(&mapper_);
+  for (Action a : mapper_.TakeActions()) {
+    PublishAction(lcm_, actions_.On(a, WallUs(), mapper_.command().linear_speed_m_s));
+    counters_.state = actions_.estop_sent() ? "E-STOP sent" : "running";
+  }
+  if (alive) return;
   spdlog::error(
       "teleop: gamepad {} unplugged: STOP sent (deadman released); plug it back in "
       "and press the deadman button again to drive",
@@ -123,8 +147,9 @@ void GamepadNode::Publish(const PadCommand& c) {
   lcm_.publish(channel::kTeleop, &msg);
 }
 
-KeyboardNode::KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config)
-    : lcm_(lcm), mapper_(config) {
+KeyboardNode::KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config,
+                           const AnnounceConfig& announce)
+    : lcm_(lcm), mapper_(config), actions_("keyboard", announce) {
   counters_.ready = true;
   counters_.state = "disarmed";
 }
@@ -132,12 +157,22 @@ KeyboardNode::KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config)
 void KeyboardNode::OnBytes(const std::string& bytes) {
   for (char key : TranslateKeys(bytes)) {
     ++counters_.received;
+    if (const std::optional<Action> a = KeyAction(key)) {
+      if (*a == Action::kEstop) mapper_.OnKey(' ');  // stop and disarm too
+      const std::string text =
+          PublishAction(lcm_, actions_.On(*a, WallUs(), mapper_.command().linear_speed_m_s));
+      std::fprintf(stderr, "\r%-60s\r\n", text.c_str());
+      if (*a == Action::kEstop) Publish(mapper_.command());
+      counters_.state = actions_.estop_sent() ? "E-STOP sent" : "disarmed";
+      continue;
+    }
     const KeyResult r = mapper_.OnKey(key);
     if (r == KeyResult::kQuit) quit_ = true;
     if (r == KeyResult::kIgnored) continue;
     const KeyCommand c = mapper_.command();
-    std::fprintf(stderr, "\rv %+.3f m/s  omega %+.2f rad/s  %s   ", c.linear_speed_m_s,
-                 c.angular_speed_rad_s, c.deadman ? "ARMED" : "stopped");
+    std::fprintf(stderr, "\rv %+.3f m/s  omega %+.2f rad/s  %s%s   ", c.linear_speed_m_s,
+                 c.angular_speed_rad_s, c.deadman ? "ARMED" : "stopped",
+                 actions_.estop_sent() ? "  E-STOP sent (R releases)" : "");
     counters_.state = c.deadman ? "armed" : "disarmed";
     Publish(c);
   }

@@ -5,7 +5,8 @@
 //                         between tick utimes (lockstep-safe), each in [0, kMaxFutureUs]
 //   mission, clock wall:  one command per timer period, utime = wall clock
 //   gamepad / keyboard:   one command per timer period, utime = wall clock
-// Every source sends a stop (deadman released) when it ends.
+// Every source sends a stop (deadman released) when it ends. The gamepad's and keyboard's
+// operator actions (operator_actions.h) go out on OCC_OBSTACLE and OCC_ESTOP.
 #pragma once
 
 #include <functional>
@@ -17,6 +18,7 @@
 #include "teleop/gamepad_device.h"
 #include "teleop/keyboard_mapper.h"
 #include "teleop/mission_runner.h"
+#include "teleop/operator_actions.h"
 #include "teleop/teleop_config.h"
 
 namespace occ::teleop {
@@ -58,7 +60,7 @@ class MissionNode {
 
 class GamepadNode {
  public:
-  GamepadNode(lcm::LCM& lcm, const GamepadConfig& config);
+  GamepadNode(lcm::LCM& lcm, const GamepadConfig& config, const AnnounceConfig& announce = {});
   int fd() const { return device_ ? device_->fd() : -1; }
   void OnReadable();
   // Publishes the current command; reopens a lost device every reconnect period.
@@ -73,6 +75,7 @@ class GamepadNode {
   lcm::LCM& lcm_;
   GamepadConfig config_;
   GamepadMapper mapper_;
+  OperatorActions actions_;
   std::unique_ptr<GamepadDevice> device_;
   HealthCounters counters_;
   int64_t next_open_us_ = 0;
@@ -83,7 +86,7 @@ class GamepadNode {
 
 class KeyboardNode {
  public:
-  KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config);
+  KeyboardNode(lcm::LCM& lcm, const KeyboardConfig& config, const AnnounceConfig& announce = {});
   // Handles the bytes read from the terminal.
   void OnBytes(const std::string& bytes);
   void OnTimer();
@@ -96,6 +99,7 @@ class KeyboardNode {
 
   lcm::LCM& lcm_;
   KeyboardMapper mapper_;
+  OperatorActions actions_;
   HealthCounters counters_;
   int64_t seq_ = 0;
   bool quit_ = false;

@@ -1,5 +1,6 @@
 occ_test(teleop_test
          SOURCES mission_test.cc gamepad_mapper_test.cc keyboard_test.cc teleop_node_test.cc
+                 operator_actions_test.cc
          DEPS occ_teleop_lib)
 
 add_test(NAME teleop_smoke
