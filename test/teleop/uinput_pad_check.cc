@@ -1,7 +1,8 @@
 // Gamepad through a real kernel input device: creates a virtual pad with /dev/uinput,
 // lets teleop's GamepadNode (libevdev) read it, and checks the published commands on
 // memq://: stick + deadman -> motion, release -> stop, device removed (hot-unplug) ->
-// immediate stop and "unplugged", device back -> reopened, deadman needs a new press.
+// immediate stop and "unplugged", device back -> reopened, deadman needs a new press;
+// button A announces, Start sends the e-stop, and no reconnect ever releases it.
 // Needs uinput and evdev (run inside the QEMU VM by gamepad_vm_test.sh); exits 77 if
 // /dev/uinput is missing.
 #include <fcntl.h>
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include "common/node.h"
+#include "occ/estop_t.hpp"
+#include "occ/obstacle_t.hpp"
 #include "occ/teleop_t.hpp"
 #include "teleop/teleop_node.h"
 
@@ -36,6 +39,7 @@ class VirtualPad {
     ioctl(fd_, UI_SET_EVBIT, EV_KEY);
     ioctl(fd_, UI_SET_KEYBIT, BTN_TL);
     ioctl(fd_, UI_SET_KEYBIT, BTN_SOUTH);
+    ioctl(fd_, UI_SET_KEYBIT, BTN_START);
     ioctl(fd_, UI_SET_EVBIT, EV_ABS);
     for (int code : {ABS_X, ABS_Y}) {
       uinput_abs_setup abs{};
@@ -87,9 +91,15 @@ class VirtualPad {
 struct Harness {
   lcm::LCM lcm{"memq://"};
   std::vector<occ::teleop_t> got;
+  std::vector<occ::obstacle_t> obstacles;
+  std::vector<occ::estop_t> estops;
   Harness() {
     occ::Subscribe<occ::teleop_t>(lcm, occ::channel::kTeleop, 1000,
                                   [this](const occ::teleop_t& m) { got.push_back(m); });
+    occ::Subscribe<occ::obstacle_t>(lcm, occ::channel::kObstacle, 100,
+                                    [this](const occ::obstacle_t& m) { obstacles.push_back(m); });
+    occ::Subscribe<occ::estop_t>(lcm, occ::channel::kEstop, 100,
+                                 [this](const occ::estop_t& m) { estops.push_back(m); });
   }
   // Reads the device for `ms`, then one timer tick; returns the last published command.
   occ::teleop_t Run(occ::teleop::GamepadNode& node, int ms, int64_t now_us) {
@@ -118,6 +128,8 @@ int main() {
   config.mapping.linear = {ABS_Y, -0.04, 0.1};
   config.mapping.angular = {ABS_X, -0.5, 0.1};
   config.mapping.deadman_button = BTN_TL;
+  config.mapping.buttons = {{BTN_SOUTH, occ::teleop::Action::kConcave90},
+                            {BTN_START, occ::teleop::Action::kEstop}};
   config.reconnect_period_s = 0.1;
   Harness h;
   occ::teleop::GamepadNode node(h.lcm, config);
@@ -135,6 +147,22 @@ int main() {
         "deadman + stick forward-left -> v 0.04 m/s, omega 0.5 rad/s (got " +
             std::to_string(t.linear_speed_m_s) + ", " + std::to_string(t.angular_speed_rad_s) +
             ")");
+
+  pad->Emit(EV_KEY, BTN_SOUTH, 1);
+  pad->Sync();
+  pad->Emit(EV_KEY, BTN_SOUTH, 0);
+  pad->Sync();
+  t = h.Run(node, 500, now += 50000);
+  Check(h.obstacles.size() == 1 && h.obstacles[0].kind == "concave" &&
+            h.obstacles[0].gamma_deg == 90.0 && h.obstacles[0].source == "operator",
+        "button A -> one operator announcement, concave 90 deg");
+  pad->Emit(EV_KEY, BTN_START, 1);
+  pad->Sync();
+  pad->Emit(EV_KEY, BTN_START, 0);
+  pad->Sync();
+  t = h.Run(node, 500, now += 50000);
+  Check(h.estops.size() == 1 && h.estops[0].engaged && h.estops[0].source == "gamepad",
+        "Start -> the gamepad's e-stop");
 
   pad->Emit(EV_KEY, BTN_TL, 0);
   pad->Sync();
@@ -168,6 +196,8 @@ int main() {
   pad->Sync();
   t = h.Run(node, 500, now += 50000);
   Check(t.deadman && t.linear_speed_m_s == 0.04, "fresh deadman press after re-plug drives");
+  Check(h.estops.size() == 1, "unplug and re-plug sent no e-stop release (" +
+                                  std::to_string(h.estops.size()) + " e-stop messages)");
   std::printf("%s (%d failures)\n", failures == 0 ? "PASS" : "FAIL", failures);
   return failures == 0 ? 0 : 1;
 }
