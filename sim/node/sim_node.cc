@@ -5,12 +5,16 @@
 #include <cmath>
 #include <thread>
 
+#include "common/motor_status.h"
+
 namespace occ::sim {
 
 SimNode::SimNode(lcm::LCM* lcm, Simulator* sim, const SimNodeOptions& options)
     : lcm_(lcm), sim_(sim), options_(options), announcer_(*sim, "track:" + options.track_name) {
   Subscribe<occ::motor_cmd_t>(*lcm_, channel::kMotorCmd, kControlQueue,
                               [this](const occ::motor_cmd_t& m) { OnCommand(m); });
+  Subscribe<occ::estop_t>(*lcm_, channel::kEstop, 16,
+                          [this](const occ::estop_t& m) { OnEstop(m); });
   counters_.ready = true;
   counters_.state = options.mode == Mode::kLockstep ? "lockstep" : "realtime";
 }
@@ -41,6 +45,20 @@ void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
   command_ = c;
 }
 
+void SimNode::OnEstop(const occ::estop_t& m) {
+  const bool was = estop_.engaged();
+  if (!estop_.On(m.source, m.engaged)) {
+    spdlog::warn("sim: e-stop release from '{}' refused: held by '{}'", m.source, estop_.holders());
+    return;
+  }
+  if (estop_.engaged() != was || m.engaged) {
+    spdlog::warn("sim: e-stop {} by '{}' ({}): held by '{}'", m.engaged ? "ENGAGED" : "released",
+                 m.source, m.reason, estop_.holders());
+  }
+  const std::string mode = options_.mode == Mode::kLockstep ? "lockstep" : "realtime";
+  counters_.state = estop_.engaged() ? "E-STOP by " + estop_.holders() : mode;
+}
+
 void SimNode::Refuse(const MotorCommand& c, const std::string& why) {
   ++counters_.rejected;
   int64_t suppressed = 0;
@@ -60,7 +78,12 @@ void SimNode::PublishTick() {
       lcm_->publish(channel::kObstacle, &m);
     }
   }
-  const occ::motor_state_t state = ToLcm(r);
+  occ::motor_state_t state = ToLcm(r);
+  if (estop_.engaged()) {
+    for (int32_t& bits : state.status) {
+      bits = (bits & ~motor_status::kOperationEnabled) | motor_status::kEstop;
+    }
+  }
   lcm_->publish(channel::kMotorState, &state);
   const occ::sim_truth_t t = ToLcm(truth, sim_->energy(), r.utime_us, r.seq);
   lcm_->publish(channel::kSimTruth, &t);
@@ -121,7 +144,10 @@ int SimNode::Run(const std::atomic<bool>& stop) {
       }
     }
     const int64_t t0 = MonotonicUs();
-    sim_->Step(command_.velocity_rad_s, command_.enable);
+    // Under an e-stop the drives hold zero speed, as the bridge's Quick Stop makes them.
+    const std::array<double, kNumWheels> zero{};
+    sim_->Step(estop_.engaged() ? zero : command_.velocity_rad_s,
+               command_.enable || estop_.engaged());
     counters_.RecordStep(double(MonotonicUs() - t0));
     PublishTick();
     PublishHealth(false);

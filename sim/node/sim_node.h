@@ -2,6 +2,8 @@
 //
 //   OCC_MOTOR_CMD (seq k) --> Simulator::Step --> OCC_MOTOR_STATE (seq k+1)
 //                                             --> OCC_SIM_TRUTH, OCC_OBSTACLE (track), OCC_HEALTH
+//   OCC_ESTOP: as the motor bridge, latched per source (common/estop.h): while engaged the
+//   simulated drives hold zero speed and report kEstop, not Operation Enabled
 // lockstep: tick k+1 is computed only when the command for tick k arrives (or after a
 // reported, counted timeout, keeping the last command). realtime: one tick per period of
 // the wall clock with the newest command.
@@ -13,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "common/estop.h"
 #include "common/node.h"
+#include "occ/estop_t.hpp"
 #include "sim/node/announcer.h"
 #include "sim/node/sim_lcm.h"
 #include "sim/physics/simulator.h"
@@ -42,6 +46,7 @@ class SimNode {
   // A command is taken if it answers a published tick not older than the newest answered
   // one; one for a tick not published yet is rejected, an older one counted stale.
   void OnCommand(const occ::motor_cmd_t& msg);
+  void OnEstop(const occ::estop_t& msg);
   void Refuse(const MotorCommand& c, const std::string& why);
   void PublishTick();
   void PublishHealth(bool force);
@@ -57,6 +62,7 @@ class SimNode {
   ObstacleAnnouncer announcer_;
   int64_t next_health_us_ = 0;
   Throttle log_throttle_;
+  Estop estop_;
 };
 
 }  // namespace occ::sim

@@ -132,7 +132,7 @@ void LoadLatch(const std::string& path, MotorBridge* bridge) {
   for (const std::string& holder : LoadEstopLatch(path)) bridge->OnEstop(holder, true);
   if (bridge->estop_engaged()) {
     spdlog::warn("e-stop latched by {} (from {}): drives stay stopped until they release it",
-                 bridge->estop_holders(), path);
+                 bridge->estop().holders(), path);
   }
 }
 
@@ -141,17 +141,17 @@ void HandleEstop(const occ::estop_t& m, const std::string& latch, MotorBridge* b
   const bool was = bridge->estop_engaged();
   if (!bridge->OnEstop(m.source, m.engaged)) {
     spdlog::warn("e-stop release from '{}' refused: held by '{}'", m.source,
-                 bridge->estop_holders());
+                 bridge->estop().holders());
     return;
   }
   try {
-    if (!latch.empty()) SaveEstopLatch(latch, bridge->estop_holder_list());
+    if (!latch.empty()) SaveEstopLatch(latch, bridge->estop().holder_list());
   } catch (const std::exception& e) {  // the e-stop still holds, in memory
     spdlog::error("{}", e.what());
   }
   if (bridge->estop_engaged() != was || m.engaged) {
     spdlog::warn("e-stop {} by '{}' ({}): held by '{}'", m.engaged ? "ENGAGED" : "released",
-                 m.source, m.reason, bridge->estop_holders());
+                 m.source, m.reason, bridge->estop().holders());
   }
 }
 
@@ -220,7 +220,7 @@ int Run(const MotorBridgeConfig& config, const Flags& flags) {
       LogRejects(bridge, &rejects_reported);
       // Under an e-stop the bridge works as it should with the drives held: ready once booted.
       health.ready = bridge.estop_engaged() ? bridge.AllBooted() : bridge.AllRunning();
-      health.state = bridge.estop_engaged() ? "E-STOP by " + bridge.estop_holders()
+      health.state = bridge.estop_engaged() ? "E-STOP by " + bridge.estop().holders()
                      : health.ready         ? "running"
                                             : "starting/degraded";
       health.stale = 0;

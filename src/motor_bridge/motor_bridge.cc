@@ -449,29 +449,6 @@ MotorState MotorBridge::Tick(int64_t now_us) {
   return s;
 }
 
-bool MotorBridge::OnEstop(const std::string& source, bool engaged) {
-  // Any engage takes effect; the name is only made printable and short (it is a line of
-  // the latch file), and a release must then give the same name.
-  std::string who = source.substr(0, 64);
-  for (char& c : who) c = (c < 0x20 || c > 0x7e || c == ',') ? '?' : c;
-  if (who.empty()) who = "?";
-  if (engaged) {
-    estop_holders_.insert(who);
-    return true;
-  }
-  if (estop_holders_.erase(who) == 0) {
-    ++estop_refused_;
-    return false;
-  }
-  return true;
-}
-
-std::string MotorBridge::estop_holders() const {
-  std::string out;
-  for (const std::string& h : estop_holders_) out += (out.empty() ? "" : ",") + h;
-  return out;
-}
-
 void MotorBridge::Shutdown() {
   for (Drive& d : drives_) {
     if (d.phase != DrivePhase::kRunning) continue;

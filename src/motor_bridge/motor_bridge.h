@@ -16,7 +16,6 @@
 
 #include <array>
 #include <cstdint>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +24,7 @@
 #include "canopen/heartbeat.h"
 #include "canopen/sdo_client.h"
 #include "canopen/transport.h"
+#include "common/estop.h"
 #include "common/stage_types.h"
 #include "motor_bridge/motor_bridge_config.h"
 
@@ -90,18 +90,12 @@ class MotorBridge {
   // ahead of the newest tick (before the first tick: of `now_us`). Speeds beyond
   // max_motor_speed_rad_s are clamped to it (counted in commands_clamped()).
   bool OnCommand(const MotorCommand& cmd, int64_t now_us);
-  // An operator's e-stop (estop_t): `engaged` quick-stops every drive from the next tick
-  // and latches; each source that engaged it must release it itself. Returns false (and
-  // changes nothing) for a release from a source that holds no e-stop. Source names are
-  // cut to 64 printable characters (others become '?').
-  bool OnEstop(const std::string& source, bool engaged);
-  bool estop_engaged() const { return !estop_holders_.empty(); }
-  // The sources holding the e-stop, in order ("" / empty when released).
-  std::string estop_holders() const;  // comma-separated
-  std::vector<std::string> estop_holder_list() const {
-    return {estop_holders_.begin(), estop_holders_.end()};
-  }
-  int64_t estop_refused() const { return estop_refused_; }
+  // An operator's e-stop (estop_t, common/estop.h): `engaged` quick-stops every drive from
+  // the next tick and latches until each source that engaged it has released it. Returns
+  // false for a refused release.
+  bool OnEstop(const std::string& source, bool engaged) { return estop_.On(source, engaged); }
+  bool estop_engaged() const { return estop_.engaged(); }
+  const Estop& estop() const { return estop_; }
   // Orderly stop: quick stop to every running drive.
   void Shutdown();
 
@@ -163,10 +157,9 @@ class MotorBridge {
   bool has_command_ = false;
   CommandRejects rejects_;
   int64_t commands_clamped_ = 0;
-  int64_t seq_ = 0;                      // of the next tick
-  int64_t tick_us_ = INT64_MIN / 2;      // utime of the newest tick
-  std::set<std::string> estop_holders_;  // sources whose e-stop is engaged
-  int64_t estop_refused_ = 0;            // releases from a source that holds none
+  int64_t seq_ = 0;                  // of the next tick
+  int64_t tick_us_ = INT64_MIN / 2;  // utime of the newest tick
+  Estop estop_;
   int64_t next_status_us_ = 0;
   bool bus_off_ = false;
   CanStatus status_;

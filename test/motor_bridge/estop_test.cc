@@ -52,7 +52,7 @@ TEST(MotorBridgeEstop, StopsAllFourDrivesWithinOneTick) {
   }
   const MotorState next = rig.Step();
   EXPECT_TRUE(AllShowEstop(next));
-  EXPECT_EQ(rig.bridge.estop_holders(), "gamepad");
+  EXPECT_EQ(rig.bridge.estop().holders(), "gamepad");
 }
 
 // Fresh commands do not lift it, nor does a release by another source (counted); the
@@ -67,7 +67,7 @@ TEST(MotorBridgeEstop, LatchesUntilTheSameSourceReleasesIt) {
 
   EXPECT_FALSE(rig.bridge.OnEstop("keyboard", false));
   EXPECT_FALSE(rig.bridge.OnEstop("", false));
-  EXPECT_EQ(rig.bridge.estop_refused(), 2);
+  EXPECT_EQ(rig.bridge.estop().refused(), 2);
   rig.RunUntil([](const MotorState&) { return false; }, 200);
   EXPECT_TRUE(AllShowEstop(rig.last));
 
@@ -87,7 +87,7 @@ TEST(MotorBridgeEstop, EveryHolderMustRelease) {
   Running(rig);
   rig.bridge.OnEstop("gamepad", true);
   rig.bridge.OnEstop("cli", true);
-  EXPECT_EQ(rig.bridge.estop_holders(), "cli,gamepad");
+  EXPECT_EQ(rig.bridge.estop().holders(), "cli,gamepad");
   EXPECT_TRUE(rig.bridge.OnEstop("gamepad", false));
   rig.RunUntil([](const MotorState&) { return false; }, 200);
   EXPECT_TRUE(AllShowEstop(rig.last));
@@ -99,10 +99,10 @@ TEST(MotorBridgeEstop, EveryHolderMustRelease) {
 TEST(MotorBridgeEstop, OddSourceNamesStillEngage) {
   Rig rig;
   EXPECT_TRUE(rig.bridge.OnEstop("pad\nx,y", true));
-  EXPECT_EQ(rig.bridge.estop_holders(), "pad?x?y");
+  EXPECT_EQ(rig.bridge.estop().holders(), "pad?x?y");
   EXPECT_TRUE(rig.bridge.OnEstop(std::string(200, 'a'), true));
-  EXPECT_EQ(rig.bridge.estop_holder_list().size(), 2u);
-  EXPECT_EQ(rig.bridge.estop_holder_list()[0], std::string(64, 'a'));
+  EXPECT_EQ(rig.bridge.estop().holder_list().size(), 2u);
+  EXPECT_EQ(rig.bridge.estop().holder_list()[0], std::string(64, 'a'));
   EXPECT_TRUE(rig.bridge.OnEstop("pad\nx,y", false));
 }
 
@@ -115,11 +115,11 @@ TEST(MotorBridgeEstop, LatchFileCarriesItAcrossARestart) {
     Rig rig;
     rig.bridge.OnEstop("gamepad", true);
     rig.bridge.OnEstop("cli", true);
-    SaveEstopLatch(path, rig.bridge.estop_holder_list());
+    SaveEstopLatch(path, rig.bridge.estop().holder_list());
   }
   Rig restarted;
   for (const std::string& h : LoadEstopLatch(path)) restarted.bridge.OnEstop(h, true);
-  EXPECT_EQ(restarted.bridge.estop_holders(), "cli,gamepad");
+  EXPECT_EQ(restarted.bridge.estop().holders(), "cli,gamepad");
   restarted.Command(kSpeeds);
   restarted.RunUntil([](const MotorState&) { return false; }, 500);
   EXPECT_FALSE(restarted.AllEnabled(restarted.last)) << "a restarted bridge enabled the drives";
@@ -128,7 +128,7 @@ TEST(MotorBridgeEstop, LatchFileCarriesItAcrossARestart) {
   EXPECT_FALSE(restarted.bridge.AllRunning());
   restarted.bridge.OnEstop("cli", false);
   restarted.bridge.OnEstop("gamepad", false);
-  SaveEstopLatch(path, restarted.bridge.estop_holder_list());
+  SaveEstopLatch(path, restarted.bridge.estop().holder_list());
   EXPECT_FALSE(std::ifstream(path).good()) << "release leaves the latch file";
   EXPECT_THROW(SaveEstopLatch("/proc/no-such-dir/latch", {"cli"}), std::runtime_error);
 }

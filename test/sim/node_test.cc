@@ -4,6 +4,10 @@
 
 #include <cmath>
 
+#include <tuple>
+
+#include "common/motor_status.h"
+#include "occ/estop_t.hpp"
 #include "occ/obstacle_t.hpp"
 #include "sim/node/sim_node.h"
 #include "sim_test_util.h"
@@ -19,6 +23,9 @@ struct Responder {
   std::vector<occ::obstacle_t> obstacles;
   bool poison = false;    // answer with a NaN speed
   int64_t forge_at = -1;  // before answering this tick, send a command for a far-future tick
+  // Operator e-stop messages to send before answering these ticks: (tick, source, engaged).
+  std::vector<std::tuple<int64_t, std::string, bool>> estops;
+  std::vector<std::pair<int32_t, double>> seen;  // per tick: status[0], velocity[0]
 
   void Attach() {
     Subscribe<occ::motor_state_t>(*lcm, channel::kMotorState, 100,
@@ -30,6 +37,14 @@ struct Responder {
   }
   void OnState(const occ::motor_state_t& m) {
     ++states;
+    seen.emplace_back(m.status[0], m.velocity_rad_s[0]);
+    for (const auto& [at, source, engaged] : estops) {
+      if (m.seq != at) continue;
+      occ::estop_t e{};
+      e.source = source;
+      e.engaged = engaged;
+      lcm->publish(channel::kEstop, &e);
+    }
     if (m.seq != last_seq + 1) ++out_of_order;
     last_seq = m.seq;
     occ::motor_cmd_t c;
@@ -80,6 +95,41 @@ TEST(SimNode, LockstepAnswersEveryTickAndAnnouncesTheTracksObstacle) {
   EXPECT_EQ(r.obstacles[0].source, "track:concave_135.yaml");
   EXPECT_NEAR(r.obstacles[0].distance_m, 0.10, 1e-3);
   EXPECT_EQ(r.obstacles[0].direction, 1);
+}
+
+// The operator's e-stop in the simulator, as in the bridge: from the next tick the drives
+// report kEstop and not Operation Enabled and hold zero speed, whatever the commands; a
+// release from another source is refused; the holder's release lets them follow again.
+TEST(SimNode, EstopHoldsTheDrivesUntilItsSourceReleasesIt) {
+  lcm::LCM lcm("memq://");
+  const RobotConfig robot = testing::ShippedRobot();
+  const Track track = LoadTrack("sim/tracks/flat.yaml");
+  SimOptions so;
+  Simulator sim(robot, track, so);
+  SimNodeOptions no;
+  no.mode = Mode::kLockstep;
+  no.duration_s = 1.5;
+  no.announce_obstacles = false;
+  SimNode node(&lcm, &sim, no);
+  Responder r(&lcm, robot);
+  const int64_t per_s = std::llround(1.0 / so.tick_s);
+  const int64_t on = per_s / 2, foreign = on + per_s / 4, off = per_s;
+  r.estops = {{on, "cli", true}, {foreign, "keyboard", false}, {off, "cli", false}};
+  r.Attach();
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(node.Run(stop), 0);
+  ASSERT_GT(static_cast<int64_t>(r.seen.size()), off + per_s / 4);
+  const double moving = r.seen[on].second;
+  ASSERT_GT(std::fabs(moving), 1.0) << "driving before the e-stop";
+  for (int64_t k = on + 1; k <= off; ++k) {
+    ASSERT_TRUE(r.seen[k].first & motor_status::kEstop) << "tick " << k;
+    ASSERT_FALSE(motor_status::Usable(r.seen[k].first)) << "tick " << k;
+  }
+  EXPECT_LT(std::fabs(r.seen[off].second), 0.05 * std::fabs(moving)) << "held at zero";
+  const auto& after = r.seen[off + per_s / 4];
+  EXPECT_FALSE(after.first & motor_status::kEstop);
+  EXPECT_TRUE(motor_status::Usable(after.first));
+  EXPECT_NEAR(after.second, moving, 0.05 * std::fabs(moving)) << "follows again";
 }
 
 TEST(SimNode, NonFiniteCommandsAreRejectedCountedAndTheTickGoesOn) {
