@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <tuple>
 
 #include "common/motor_status.h"
