@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -75,6 +76,7 @@ NodeSpec ReadNode(const ConfigReader& c, const Vars& vars) {
   n.ends_graph = c.GetBool("ends_graph", false);
   n.enabled = c.GetBool("enabled", true);
   n.check = c.GetBool("check", true);
+  n.terminal = c.GetBool("terminal", false);
   n.restart_delay_s = c.GetDouble("restart_delay_s", n.restart_delay_s, Range::Closed(0.0, 60.0));
   n.max_restart_delay_s = c.GetDouble("max_restart_delay_s", n.max_restart_delay_s,
                                       Range::Closed(n.restart_delay_s, 600.0));
@@ -99,6 +101,10 @@ Graph ReadGraph(const ConfigReader& c, const Vars& vars) {
   for (const ConfigReader& node : c.Children("nodes")) {
     NodeSpec n = ReadNode(node, vars);
     if (!names.insert(n.name).second) node.Fail("name", "value '" + n.name + "' is used twice");
+    const bool second_terminal =
+        n.terminal && n.enabled &&
+        std::any_of(g.nodes.begin(), g.nodes.end(), [](const NodeSpec& o) { return o.terminal; });
+    if (second_terminal) node.Fail("terminal", "only one node can have the operator's terminal");
     if (n.enabled) g.nodes.push_back(n);
   }
   if (g.nodes.empty()) c.Fail("nodes", "must list at least one enabled node");

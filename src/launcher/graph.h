@@ -23,6 +23,7 @@ struct NodeSpec {
   bool ends_graph = false;        // the graph stops when this node exits cleanly
   bool enabled = true;            // false: listed but not started (e.g. through a variable)
   bool check = true;              // false: a binary without --check (occ_launch --check)
+  bool terminal = false;          // the operator's node: the launcher's terminal (stdin, stderr)
   // Restarts back off: the first after restart_delay_s, each next one twice as late, up to
   // max_restart_delay_s (back to the first delay after a run longer than that). More than
   // max_restarts within restart_window_s: the node is marked failed and not restarted.

@@ -23,8 +23,11 @@ namespace {
 constexpr int64_t kPollUs = 20000;  // main loop period: restarts land well within 500 ms
 
 // Forks and execs argv with stdout/stderr to `log_path`, in its own process group.
+// `terminal`: the operator's node (graph key `terminal`) keeps the launcher's stdin and
+// stderr and stays in its process group, the terminal's foreground group (a background
+// group reading the terminal would be stopped by SIGTTIN); stdout goes to the log.
 pid_t ForkExec(const std::vector<std::string>& argv, const std::string& log_path,
-               const std::string& lcm_url) {
+               const std::string& lcm_url, bool terminal = false) {
   const int log_fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log_fd < 0) return -1;
   const pid_t launcher = getpid();
@@ -34,16 +37,23 @@ pid_t ForkExec(const std::vector<std::string>& argv, const std::string& log_path
     // the child when the launcher dies (and one that died before this line is seen here).
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != launcher) _exit(127);
-    setpgid(0, 0);
     dup2(log_fd, STDOUT_FILENO);
-    dup2(log_fd, STDERR_FILENO);
-    const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    if (!terminal) {
+      setpgid(0, 0);
+      dup2(log_fd, STDERR_FILENO);
+      const int devnull = open("/dev/null", O_RDONLY);
+      if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    }
     ExecChild(argv, lcm_url);
   }
   close(log_fd);
-  if (pid > 0) setpgid(pid, pid);
+  if (pid > 0 && !terminal) setpgid(pid, pid);
   return pid;
+}
+
+// A node's process group, or the terminal node alone (it shares the launcher's group).
+void SignalNode(const NodeRuntime& n, int sig) {
+  if (n.pid > 0) kill(n.spec.terminal ? n.pid : -n.pid, sig);
 }
 
 int64_t ProcCpuTicks(pid_t pid) {
@@ -94,7 +104,7 @@ Supervisor::Supervisor(const Graph& graph, SupervisorOptions options)
 
 Supervisor::~Supervisor() {
   for (auto& n : nodes_) {
-    if (n.pid > 0) kill(-n.pid, SIGKILL);
+    SignalNode(n, SIGKILL);
   }
   for (pid_t pid : recorder_pids_) {
     if (pid > 0) kill(-pid, SIGKILL);
@@ -163,7 +173,8 @@ bool Supervisor::Spawn(NodeRuntime* n) {
     Event(n->spec.name + ": cannot execute " + argv[0]);
     return false;
   }
-  n->pid = ForkExec(argv, options_.run_dir + "/" + n->spec.name + ".log", options_.lcm_url);
+  n->pid = ForkExec(argv, options_.run_dir + "/" + n->spec.name + ".log", options_.lcm_url,
+                    n->spec.terminal);
   if (n->pid < 0) return false;
   n->state = n->spec.wait_ready ? NodeState::kStarting : NodeState::kReady;
   n->started_us = MonotonicUs();
@@ -291,7 +302,7 @@ void Supervisor::CheckLiveness() {
     std::snprintf(why, sizeof(why), ": health silent for %.2f s (liveness %.2f s): SIGKILL",
                   silent_s, n.spec.liveness_timeout_s);
     Event(n.spec.name + why);
-    kill(-n.pid, SIGKILL);
+    SignalNode(n, SIGKILL);
     n.last_health_us = -1;  // once per life
   }
 }
@@ -332,13 +343,13 @@ bool Supervisor::StopStep() {
     NodeRuntime& n = *it;
     if (n.pid < 0) continue;
     if (n.stop_sent_us < 0) {
-      kill(-n.pid, SIGTERM);
+      SignalNode(n, SIGTERM);
       n.stop_sent_us = now;
       n.state = NodeState::kStopping;
     } else if (now - n.stop_sent_us > n.spec.stop_timeout_s * 1e6) {
       Event(n.spec.name + ": no exit " + std::to_string(n.spec.stop_timeout_s) +
             " s after SIGTERM, sending SIGKILL");
-      kill(-n.pid, SIGKILL);
+      SignalNode(n, SIGKILL);
       n.stop_sent_us = now + 3600 * 1000000LL;  // once
       n.last_exit = 128 + SIGKILL;
     }
