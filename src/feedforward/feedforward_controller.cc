@@ -9,6 +9,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDefaultIThickness_m = 0.010;
+// Below this planned speed a set-point is not normalised by its plan (handover).
+constexpr double kMinPlan_m_s = 1e-9;
 
 // Wheel indices (FL=0, FR=1, RR=2, RL=3) of the kinematic front and rear pair, per side
 // (left, right), for a direction of travel.
@@ -65,9 +67,6 @@ std::string FeedforwardController::SpecOf(const Obstacle& o) {
 }
 
 std::string FeedforwardController::Validate(const Obstacle& o) const {
-  if (crossing_) {
-    return "an obstacle announced by '" + crossing_->obstacle.source + "' is still being crossed";
-  }
   const std::string& k = o.kind;
   if (k != "concave" && k != "convex" && k != "iprofile" && k != "step" && k != "spec") {
     return "unknown kind '" + k + "' (concave, convex, iprofile, step, spec)";
@@ -100,27 +99,110 @@ std::string FeedforwardController::Validate(const Obstacle& o) const {
   return "";
 }
 
-std::string FeedforwardController::Announce(const Obstacle& o) {
+std::string FeedforwardController::Prepare(const Obstacle& o, Crossing* x) const {
   std::string reason = Validate(o);
   if (!reason.empty()) return reason;
-  Crossing x;
-  x.obstacle = o;
+  x->obstacle = o;
   try {
     const kin::OffsetPath path(kin::ProfileFromSpec(SpecOf(o)), config_.wheel_radius_m);
-    x.table = kin::ConfigurationTable::Build(path, config_.wheel_distance_m, config_.table_step_m);
+    x->table = kin::ConfigurationTable::Build(path, config_.wheel_distance_m, config_.table_step_m);
   } catch (const kin::ProfileError& e) {
     return e.what();
   }
   if (o.kind == "iprofile") {
-    x.edge = kin::thesis::Edge::kIProfile;
-    x.gamma_rad = 1.5 * kPi;
-    x.thickness_m = o.size_m > 0 ? o.size_m : kDefaultIThickness_m;
+    x->edge = kin::thesis::Edge::kIProfile;
+    x->gamma_rad = 1.5 * kPi;
+    x->thickness_m = o.size_m > 0 ? o.size_m : kDefaultIThickness_m;
   } else {
-    x.edge = o.kind == "convex" ? kin::thesis::Edge::kConvex : kin::thesis::Edge::kConcave;
-    x.gamma_rad = o.gamma_deg * kPi / 180.0;
+    x->edge = o.kind == "convex" ? kin::thesis::Edge::kConvex : kin::thesis::Edge::kConcave;
+    x->gamma_rad = o.gamma_deg * kPi / 180.0;
+  }
+  return "";
+}
+
+std::string FeedforwardController::Check(const Obstacle& o) const {
+  Crossing x;
+  return Prepare(o, &x);
+}
+
+std::string FeedforwardController::Announce(const Obstacle& o) {
+  if (o.revises) return o.kind == "cancel" ? Cancel(o) : Correct(o);
+  if (o.kind == "cancel") return "kind 'cancel' without revises: it names no announcement";
+  return AnnounceNew(o);
+}
+
+std::string FeedforwardController::AnnounceNew(const Obstacle& o) {
+  if (crossing_) {
+    return "an obstacle announced by '" + crossing_->obstacle.source + "' (seq " +
+           std::to_string(crossing_->seqs.front()) +
+           ") is still being crossed: correct or cancel it (revises)";
+  }
+  Crossing x;
+  const std::string reason = Prepare(o, &x);
+  if (!reason.empty()) return reason;
+  x.seqs = {o.seq};
+  if (handover_) {  // still returning from a cancel: go on from where the command is
+    StartHandover(false);
+    x.seed_blend = true;
   }
   crossing_ = std::move(x);
   return "";
+}
+
+bool FeedforwardController::Names(const Obstacle& o) const {
+  return crossing_ && crossing_->obstacle.source == o.source &&
+         std::find(crossing_->seqs.begin(), crossing_->seqs.end(), o.revises_seq) !=
+             crossing_->seqs.end();
+}
+
+// "cancel of operator seq 7: no such active announcement (active: operator seq 5)".
+std::string FeedforwardController::Unknown(const Obstacle& o, const char* what) const {
+  std::string active = "none active";
+  if (crossing_) {
+    const std::vector<int64_t>& seqs = crossing_->seqs;
+    active = "active: " + crossing_->obstacle.source + " seq " + std::to_string(seqs.front());
+    for (size_t i = 1; i < seqs.size(); ++i) {
+      active += (i == 1 ? ", corrected as seq " : ", ") + std::to_string(seqs[i]);
+    }
+  }
+  return std::string(what) + " of " + o.source + " seq " + std::to_string(o.revises_seq) +
+         ": no such active announcement (" + active + ")";
+}
+
+std::string FeedforwardController::Cancel(const Obstacle& o) {
+  if (!Names(o)) return Unknown(o, "cancel");
+  crossing_.reset();
+  StartHandover(true);
+  note_.clear();
+  return "";
+}
+
+std::string FeedforwardController::Correct(const Obstacle& o) {
+  if (!Names(o)) return Unknown(o, "correction");
+  const Crossing& old = *crossing_;
+  if (o.direction != old.obstacle.direction) {
+    return "a correction keeps the direction (" + std::to_string(old.obstacle.direction) +
+           "): cancel and announce anew";
+  }
+  Crossing x;
+  const std::string reason = Prepare(o, &x);
+  if (!reason.empty()) return reason;  // the old crossing goes on
+  x.seqs = old.seqs;
+  x.seqs.push_back(o.seq);
+  if (old.armed || handover_) {  // its set-points were commanded: hand over from them
+    StartHandover(false);
+    x.seed_blend = true;
+  }
+  crossing_ = std::move(x);
+  note_ = "corrected";
+  return "";
+}
+
+void FeedforwardController::StartHandover(bool cancel) {
+  Handover h;
+  h.start = last_norm_;
+  h.cancel = cancel;
+  handover_ = h;
 }
 
 // The s_front whose table angle (front or rear column) equals psi, searched from the
@@ -188,6 +270,10 @@ FeedforwardController::Track FeedforwardController::Locate(Crossing& x,
 std::array<double, 2> FeedforwardController::Blend(Crossing& x, std::array<double, 2> norm,
                                                    double dt_s) const {
   if (config_.smoothing_s <= 0.0) return norm;
+  if (x.seed_blend) {  // the handover blends this tick's change
+    x.last_norm = norm;
+    x.seed_blend = false;
+  }
   std::array<double, 2> cmd{};
   for (int k = 0; k < 2; ++k) {
     const double previous = x.last_norm[k] + x.blend[k];
@@ -333,7 +419,20 @@ Output FeedforwardController::Step(const WheelSetpoints& plan, const WheelState*
     out.plan_rejected = true;
     return out;
   }
-  if (!crossing_) return PassThrough(plan, "idle");
+  Output out = Regime(plan, state, dt_s);
+  ApplyHandover(plan, dt_s, &out);
+  if (!note_.empty()) {
+    out.status.phase = note_;
+    note_.clear();
+  }
+  Remember(plan, out);
+  return out;
+}
+
+// The output of the crossing (or pass-through) alone, before any handover.
+Output FeedforwardController::Regime(const WheelSetpoints& plan, const WheelState* state,
+                                     double dt_s) {
+  if (!crossing_) return PassThrough(plan, handover_ && handover_->cancel ? "cancelled" : "idle");
   if (state == nullptr || !Usable(*state)) {
     Output out = PassThrough(plan, "crossing");
     out.status.active = true;
@@ -352,6 +451,42 @@ Output FeedforwardController::Step(const WheelSetpoints& plan, const WheelState*
     return PassThrough(plan, "idle");
   }
   return Exact(x, tr, plan, dt_s);
+}
+
+// Moves each set-point from the last commanded one (normalised by its plan) to the
+// target's linearly within smoothing_s; the first tick fixes the gap. A wheel whose plan
+// is ~0 gets no offset (its set-point is ~0 either way).
+void FeedforwardController::ApplyHandover(const WheelSetpoints& plan, double dt_s, Output* out) {
+  if (!handover_) return;
+  Handover& h = *handover_;
+  const double smoothing = config_.smoothing_s;
+  std::array<double, 4> norm{};
+  bool done = true;
+  for (int w = 0; w < 4; ++w) {
+    const double p = plan.speed_m_s[w];
+    double& v = out->speeds.speed_m_s[w];
+    const bool scalable = std::abs(p) > kMinPlan_m_s;
+    if (!h.started) {
+      h.offset[w] = scalable && smoothing > 0.0 ? h.start[w] - v / p : 0.0;
+      h.rate[w] = smoothing > 0.0 ? std::abs(h.offset[w]) / smoothing : 0.0;
+    }
+    const double decay = h.rate[w] * std::max(dt_s, 0.0);
+    h.offset[w] =
+        h.offset[w] > 0 ? std::max(0.0, h.offset[w] - decay) : std::min(0.0, h.offset[w] + decay);
+    if (scalable) v = std::clamp(v / p + h.offset[w], -1.0, 1.0) * p;
+    norm[w] = scalable ? v / p : 1.0;
+    done = done && h.offset[w] == 0.0;
+  }
+  h.started = true;
+  if (norm[0] != 0.0) out->status.q_motor = norm[3] / norm[0];  // physical RL / FL
+  if (done) handover_.reset();
+}
+
+void FeedforwardController::Remember(const WheelSetpoints& plan, const Output& out) {
+  for (int w = 0; w < 4; ++w) {
+    const double p = plan.speed_m_s[w];
+    if (std::abs(p) > kMinPlan_m_s) last_norm_[w] = out.speeds.speed_m_s[w] / p;
+  }
 }
 
 }  // namespace occ::ff

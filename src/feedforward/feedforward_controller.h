@@ -12,11 +12,23 @@
 // announcement says direction -1), speeds and angles positive toward the obstacle.
 // Pure: no clock, no LCM; dt comes from the plans' utimes, and the wheel state is used
 // only within stale_timeout_s of the plan. Never throws.
+//
+// Revisions (Obstacle::revises): one obstacle is crossed at a time. Its id is the seq of
+// the announcement that started it; every accepted correction adds its own seq, and a
+// later correction or cancel from the same source may name any of them (the original or
+// any accepted correction). A cancel ends the crossing; a correction replaces it (re-armed
+// at the next usable wheel state if the old one was armed, its distance counted from
+// then). Either way the set-points move from the last commanded ones to the new target
+// (the plan, or the new crossing's) linearly over smoothing_s ("handover"): per tick and
+// wheel the normalised set-point changes by at most dt / smoothing_s times the gap at the
+// start, plus the target's own change. With smoothing_s = 0 they step.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/stage_types.h"
 #include "common/tick_clock.h"
@@ -47,20 +59,25 @@ struct FeedforwardConfig {
 
 struct Obstacle {
   std::string source;
-  std::string kind;  // concave, convex, iprofile, step, spec
+  std::string kind;  // concave, convex, iprofile, step, spec; cancel (with revises)
   double gamma_deg = 0.0;
   double size_m = 0.0;  // I-profile thickness or step height (negative: step down)
   std::string spec;
-  double distance_m = 0.0;  // leading wheel travel until the edge begins
+  double distance_m = 0.0;  // leading wheel travel from now until the edge begins
   int direction = 1;        // +1 forward, -1 backward
+  int64_t seq = 0;          // the sender's own counter (obstacle_t.seq)
+  bool revises = false;     // true: corrects or (kind cancel) withdraws the active crossing
+  int64_t revises_seq = 0;  // ... that this source announced (or corrected) with this seq
 };
 
 struct Status {
   std::string mode;
   bool active = false;
-  std::string phase = "idle";  // idle, approach, crossing (exact); approach, phase N (thesis)
-  int leader = 0;              // 0 = physical front pair leads, 1 = rear pair
-  double s_front_m = 0.0;      // physical front centre, s along the profile (0 = edge start)
+  // idle, approach, crossing (exact); approach, phase N (thesis); aborted (one tick);
+  // cancelled (while returning to the plan, at least one tick); corrected (first tick).
+  std::string phase = "idle";
+  int leader = 0;          // 0 = physical front pair leads, 1 = rear pair
+  double s_front_m = 0.0;  // physical front centre, s along the profile (0 = edge start)
   double s_rear_m = 0.0;
   double q_motor = 1.0;          // commanded physical rear / front motor speed ratio
   double q_motor_profile = 1.0;  // the profile's q_m (physical rear / front) at s
@@ -81,8 +98,14 @@ class FeedforwardController {
 
   // Validates an announcement and prepares its table. Returns "" if accepted, else the
   // reason (unknown kind, angle out of range, non-finite numbers, a profile that cannot
-  // be crossed, one already active, a kind the thesis modes do not cover).
+  // be crossed, one already active, a kind the thesis modes do not cover). With revises:
+  // a cancel or correction of the active crossing (see the top), refused if it names no
+  // active announcement of its source, changes the direction or fails the checks above;
+  // a refused correction leaves the crossing as it was.
   std::string Announce(const Obstacle& obstacle);
+  // The checks of Announce on the obstacle's own numbers and profile only: no state is
+  // read or changed (a sender validating a correction without the active crossing).
+  std::string Check(const Obstacle& obstacle) const;
   // The wheel state of a tick; the next Step() uses the newest one given.
   void OnWheelState(const WheelState& state) { state_ = state; }
   // One plan: dt from the previous plan's utime (common/tick_clock.h), the newest wheel
@@ -101,6 +124,7 @@ class FeedforwardController {
  private:
   struct Crossing {
     Obstacle obstacle;
+    std::vector<int64_t> seqs;  // the announcement's seq, then each accepted correction's
     kin::ConfigurationTable table;
     kin::thesis::Edge edge = kin::thesis::Edge::kConcave;
     double gamma_rad = 0.0;
@@ -114,6 +138,7 @@ class FeedforwardController {
     std::array<double, 2> last_norm{1.0, 1.0};
     std::array<double, 2> blend{0.0, 0.0};
     std::array<double, 2> blend_rate{0.0, 0.0};
+    bool seed_blend = false;  // a handover covers the first tick: no kink blend from 1.0
     // Thesis modes.
     bool thesis_started = false;
     double thesis_t_s = 0.0;
@@ -123,6 +148,15 @@ class FeedforwardController {
     double last_psi_front = 0.0, last_psi_rear = 0.0;
     double start_psi_front = 0.0;
   };
+  // From the last commanded set-points to the target, per physical wheel, normalised by
+  // the wheel's plan: target + offset, |offset| falling by rate per second.
+  struct Handover {
+    std::array<double, 4> start{1.0, 1.0, 1.0, 1.0};
+    std::array<double, 4> offset{};
+    std::array<double, 4> rate{};
+    bool started = false;
+    bool cancel = false;  // returning to the plan after a cancel: phase "cancelled"
+  };
   struct Track {  // where the robot is on the table this tick
     kin::Configuration c;
     double psi_front = 0.0, psi_rear = 0.0;  // measured kinematic angles
@@ -130,6 +164,16 @@ class FeedforwardController {
   };
 
   std::string Validate(const Obstacle& o) const;
+  std::string Prepare(const Obstacle& o, Crossing* x) const;
+  std::string AnnounceNew(const Obstacle& o);
+  std::string Cancel(const Obstacle& o);
+  std::string Correct(const Obstacle& o);
+  std::string Unknown(const Obstacle& o, const char* what) const;
+  bool Names(const Obstacle& o) const;
+  void StartHandover(bool cancel);
+  void ApplyHandover(const WheelSetpoints& plan, double dt_s, Output* out);
+  void Remember(const WheelSetpoints& plan, const Output& out);
+  Output Regime(const WheelSetpoints& plan, const WheelState* state, double dt_s);
   const WheelState* FreshState(int64_t plan_utime) const;
   Track Locate(Crossing& x, const WheelState& state) const;
   double Invert(const kin::ConfigurationTable& t, bool front_column, double psi,
@@ -142,6 +186,9 @@ class FeedforwardController {
 
   FeedforwardConfig config_;
   std::optional<Crossing> crossing_;
+  std::optional<Handover> handover_;
+  std::array<double, 4> last_norm_{1.0, 1.0, 1.0, 1.0};  // last command / plan, per wheel
+  std::string note_;                 // "corrected": the phase of the next output
   std::optional<WheelState> state_;  // newest wheel state given
   TickClock clock_{config_.max_step_s};
 };

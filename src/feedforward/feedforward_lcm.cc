@@ -11,6 +11,9 @@ Obstacle FromLcm(const occ::obstacle_t& msg) {
   o.spec = msg.spec;
   o.distance_m = msg.distance_m;
   o.direction = msg.direction;
+  o.seq = msg.seq;
+  o.revises = msg.revises;
+  o.revises_seq = msg.revises_seq;
   return o;
 }
 

@@ -1,4 +1,5 @@
-occ_test(feedforward_test SOURCES feedforward_controller_test.cc feedforward_node_test.cc
+occ_test(feedforward_test SOURCES feedforward_controller_test.cc feedforward_revise_test.cc
+                                feedforward_node_test.cc
          DEPS occ_feedforward_lib)
 
 add_test(NAME feedforward_smoke
