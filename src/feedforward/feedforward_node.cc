@@ -64,8 +64,17 @@ void FeedforwardNode::Announce(const occ::obstacle_t& msg) {
                             "' (" + msg.kind + "): " + reason);
     return;
   }
-  spdlog::info("feedforward: obstacle {} from '{}' in {:.3f} m, direction {:+d}",
-               FeedforwardController::SpecOf(o), o.source, o.distance_m, o.direction);
+  if (o.revises && o.kind == "cancel") {
+    spdlog::info("feedforward: '{}' seq {} cancels seq {}: back to the plan over {} ms", o.source,
+                 o.seq, o.revises_seq, 1e3 * controller_.config().smoothing_s);
+  } else if (o.revises) {
+    spdlog::info("feedforward: '{}' seq {} corrects seq {}: {} in {:.3f} m, direction {:+d}",
+                 o.source, o.seq, o.revises_seq, FeedforwardController::SpecOf(o), o.distance_m,
+                 o.direction);
+  } else {
+    spdlog::info("feedforward: obstacle {} from '{}' (seq {}) in {:.3f} m, direction {:+d}",
+                 FeedforwardController::SpecOf(o), o.source, o.seq, o.distance_m, o.direction);
+  }
 }
 
 void FeedforwardNode::Process(const occ::wheel_speeds_t& msg) {

@@ -50,13 +50,19 @@ class NodeTest : public ::testing::Test {
     lcm_.publish(channel::kWheelPlan, &plan);
     Drain();
   }
-  void Announce(const std::string& kind, double gamma_deg, double distance_m) {
+  // revises_seq >= 0: a correction (or, kind "cancel", a withdrawal) of that seq.
+  void Announce(const std::string& kind, double gamma_deg, double distance_m, int64_t seq = 0,
+                int64_t revises_seq = -1) {
     occ::obstacle_t o{};
+    o.seq = seq;
+    o.tick_seq = -1;
     o.source = "node test";
     o.kind = kind;
     o.gamma_deg = gamma_deg;
     o.distance_m = distance_m;
     o.direction = 1;
+    o.revises = revises_seq >= 0;
+    o.revises_seq = revises_seq;
     lcm_.publish(channel::kObstacle, &o);
     Drain();
   }
@@ -99,6 +105,33 @@ TEST_F(NodeTest, BadAnnouncementIsCountedAndThePlanPassesThrough) {
   EXPECT_EQ(node_->counters().rejected, 1);
   EXPECT_FALSE(status_.back().active);
   EXPECT_EQ(out_.back().speed_m_s[3], 0.01);
+}
+
+TEST_F(NodeTest, CancelAndCorrectionOfTheActiveAnnouncementAreTakenOthersCounted) {
+  Announce("concave", 90, 0.0, 5);
+  Tick(1, 0.0, 0.0, 0.01);
+  ASSERT_TRUE(status_.back().active);
+  Announce("cancel", 0, 0, 6, 7);  // names no active announcement
+  Tick(2, 0.0, 0.0, 0.01);
+  EXPECT_EQ(node_->counters().rejected, 1);
+  EXPECT_TRUE(status_.back().active);
+  EXPECT_NEAR(out_.back().speed_m_s[3], 0.375 * 0.01, 1e-12);
+  Announce("concave", 90, 0.02, 8, 5);  // the edge is 20 mm on after all
+  Tick(3, 0.0, 0.0, 0.01);
+  EXPECT_EQ(status_.back().phase, "corrected");
+  EXPECT_NEAR(status_.back().s_front_m, -0.02, 1e-9);
+  Tick(4, 0.0, 0.0, 0.01);
+  EXPECT_EQ(status_.back().phase, "approach");
+  Announce("cancel", 0, 0, 9, 5);  // the original seq names the corrected crossing too
+  Tick(5, 0.0, 0.0, 0.01);
+  EXPECT_EQ(status_.back().phase, "cancelled");  // smoothing 0 here: back at once
+  EXPECT_FALSE(status_.back().active);
+  EXPECT_EQ(out_.back().speed_m_s[3], 0.01);
+  Tick(6, 0.0, 0.0, 0.01);
+  EXPECT_EQ(status_.back().phase, "idle");
+  Announce("cancel", 0, 0, 10, 5);  // nothing active any more
+  Tick(7, 0.0, 0.0, 0.01);
+  EXPECT_EQ(node_->counters().rejected, 2);
 }
 
 TEST_F(NodeTest, ScriptedConvexCrossingOverMemqCommandsTheMotorRatioEveryTick) {
