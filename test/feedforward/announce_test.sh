@@ -2,7 +2,9 @@
 # ./occ announce against a running occ_feedforward (inside test/netns_run.sh): a valid
 # announcement is published, taken (the feedforward's status reports the crossing) and the
 # tool says so (exit 0); one the feedforward would refuse is refused before it is sent,
-# with the feedforward's reason (exit 2), and the feedforward stays idle.
+# with the feedforward's reason (exit 2), and the feedforward stays idle. The seq the tool
+# prints then names the crossing for a correction and a cancel (taken, exit 0); a cancel
+# of another seq is refused by the feedforward, which names the active one (exit 1).
 # Usage: announce_test.sh BUILD_DIR PYTHON
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -53,5 +55,31 @@ if [ $rc -eq 0 ] && echo "$out" | grep -q "reports the crossing active"; then
 else
   echo "FAIL: a 90 deg concave edge: exit $rc: $out"; cat "$tmp/ff.log"; fail=1
 fi
-grep -i "operator" "$tmp/ff.log" | head -n 2
+seq=$(echo "$out" | grep -o 'seq [0-9]*' | head -n 1 | cut -d ' ' -f 2)
+[ -n "$seq" ] || { echo "FAIL: no seq printed: $out"; fail=1; }
+out=$("$build/bin/occ_announce" --cancel 1 --wait-s 0.5 2>&1); rc=$?
+if [ $rc -eq 1 ] && grep -q "cancel of operator seq 1: no such active announcement (active: operator seq $seq)" "$tmp/ff.log"; then
+  echo "ok: a cancel of another seq refused by the feedforward"
+else
+  echo "FAIL: cancel of seq 1: exit $rc: $out"; cat "$tmp/ff.log"; fail=1
+fi
+out=$("$build/bin/occ_announce" --corrects "$seq" --kind concave --gamma-deg 200 2>&1); rc=$?
+[ $rc -eq 2 ] || { echo "FAIL: a 200 deg correction: exit $rc: $out"; fail=1; }
+out=$("$build/bin/occ_announce" --corrects "$seq" --kind concave --gamma-deg 90 --distance-m 0.04 \
+  --wait-s 3 2>&1); rc=$?
+if [ $rc -eq 0 ] && echo "$out" | grep -q "reports the correction taken"; then
+  echo "ok: corrected: $(echo "$out" | tail -n 1)"
+else
+  echo "FAIL: correction of seq $seq: exit $rc: $out"; cat "$tmp/ff.log"; fail=1
+fi
+out=$("$build/bin/occ_announce" --cancel "$seq" --wait-s 3 2>&1); rc=$?
+if [ $rc -eq 0 ] && echo "$out" | grep -q "reports the crossing cancelled" &&
+   grep -q "cancels seq $seq" "$tmp/ff.log"; then
+  echo "ok: cancelled: $(echo "$out" | tail -n 1)"
+else
+  echo "FAIL: cancel of seq $seq: exit $rc: $out"; cat "$tmp/ff.log"; fail=1
+fi
+"$build/bin/occ_announce" --gamma-deg 90 >/dev/null 2>&1; rc=$?
+[ $rc -ge 100 ] && [ $rc -le 127 ] || { echo "FAIL: no --kind and no --cancel: exit $rc"; fail=1; }
+grep -i "operator" "$tmp/ff.log" | head -n 6
 exit $fail
