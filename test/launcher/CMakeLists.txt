@@ -41,3 +41,10 @@ add_test(NAME robot_graph_on_two_hosts_survives_kills
 set_tests_properties(robot_graph_on_two_hosts_survives_kills
                      PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# ./occ drive as an operator uses it: keys in a pseudo-terminal drive, announce, e-stop and
+# release the simulated robot; judged from the recording.
+add_test(NAME drive_graph_keyboard_in_pty
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/drive_pty_test.py
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(drive_graph_keyboard_in_pty PROPERTIES LABELS integration TIMEOUT 120
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
