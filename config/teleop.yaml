@@ -9,7 +9,10 @@
 publish_rate_hz: 20.0
 
 gamepad:
-  device: /dev/input/event0   # overridden by --device
+  # /dev/input/by-id/...-event-joystick (stable), /dev/input/eventN, or name:TEXT (the first
+  # usable device whose name contains TEXT); overridden by --device. occ_teleop --list-devices
+  # shows what it sees.
+  device: /dev/input/event0
   # Axis and button names as evdev spells them (see `evtest`). Left stick of an Xbox or
   # Logitech F310 pad in XInput mode: ABS_Y is negative when pushed forward, ABS_X is
   # positive to the right, so both scales are negative (forward = +v, left = +omega).

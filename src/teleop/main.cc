@@ -25,7 +25,26 @@ struct Flags {
   std::string clock = "ticks";
   std::string device;
   bool check = false;
+  bool list_devices = false;
 };
+
+// --list-devices: every event node, its by-id links and name, and whether the configured
+// mapping can use it. Exit 0 if one can, 1 if none.
+int ListDevices(const occ::teleop::TeleopConfig& config) {
+  const auto devices = occ::teleop::ListInputDevices(config.gamepad.mapping);
+  int usable = 0;
+  for (const auto& d : devices) {
+    std::printf("%-20s %-40s %s\n", d.node.c_str(), ("'" + d.name + "'").c_str(),
+                d.problem.empty() ? "usable" : d.problem.c_str());
+    for (const std::string& link : d.by_id) std::printf("%-20s   %s\n", "", link.c_str());
+    usable += d.problem.empty();
+  }
+  std::printf(
+      "%zu input devices, %d usable with the gamepad mapping of the config; configured "
+      "device: %s\n",
+      devices.size(), usable, config.gamepad.device.c_str());
+  return usable > 0 ? 0 : 1;
+}
 
 int64_t PeriodUs(const occ::teleop::TeleopConfig& config) {
   return static_cast<int64_t>(1e6 / config.publish_rate_hz);
@@ -97,6 +116,7 @@ int Run(const Flags& flags) {
   if (flags.source == "mission" && flags.mission.empty()) {
     throw occ::ConfigError("--source mission needs --mission FILE");
   }
+  if (flags.list_devices) return ListDevices(config);
   if (flags.check) {
     if (flags.source == "mission") occ::teleop::LoadMission(flags.mission);
     occ::ReportCheckPassed("teleop");
@@ -119,17 +139,25 @@ int main(int argc, char** argv) {
   Flags flags;
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");
   app.add_option("--config", flags.config, "teleop config")->capture_default_str();
-  app.add_option("--source", flags.source, "command source")
-      ->required()
+  app.add_flag("--list-devices", flags.list_devices,
+               "list the input devices, their /dev/input/by-id names and whether the gamepad "
+               "mapping of --config can use them, then exit");
+  app.add_option("--source", flags.source, "command source (required unless --list-devices)")
       ->check(CLI::IsMember({"gamepad", "keyboard", "mission"}));
   app.add_option("--mission", flags.mission, "mission YAML (config/missions/)");
   app.add_option("--clock", flags.clock,
                  "mission clock: ticks = utime of OCC_WHEEL_STATE (lockstep-safe), wall = timer")
       ->check(CLI::IsMember({"ticks", "wall"}))
       ->capture_default_str();
-  app.add_option("--device", flags.device, "gamepad evdev node (default: from the config)");
+  app.add_option("--device", flags.device,
+                 "gamepad: /dev/input/by-id/..., /dev/input/eventN or name:TEXT (the first usable "
+                 "device whose name contains TEXT); default: the config's gamepad.device");
   occ::AddCheckFlag(app, &flags.check);
   CLI11_PARSE(app, argc, argv);
+  if (flags.source.empty() && !flags.list_devices) {
+    std::fprintf(stderr, "--source is required (gamepad, keyboard or mission)\n");
+    return 106;  // CLI11's code for a missing required option
+  }
   try {
     return Run(flags);
   } catch (const occ::ConfigError& e) {

@@ -131,6 +131,19 @@ int main() {
   config.mapping.buttons = {{BTN_SOUTH, occ::teleop::Action::kConcave90},
                             {BTN_START, occ::teleop::Action::kEstop}};
   config.reconnect_period_s = 0.1;
+  // --list-devices and name: resolution see the pad (its name, usable with the mapping).
+  bool listed = false;
+  for (const auto& d : occ::teleop::ListInputDevices(config.mapping)) {
+    listed = listed || (d.node == pad->node() && d.name == "occ virtual pad" && d.problem.empty());
+  }
+  Check(listed, "--list-devices shows the pad as usable");
+  std::string error;
+  Check(occ::teleop::ResolveDevice("name:virtual pad", config.mapping, &error) == pad->node(),
+        "name:virtual pad resolves to " + pad->node());
+  const std::string unknown =
+      occ::teleop::ResolveDevice("name:no such pad", config.mapping, &error);
+  Check(unknown.empty() && error.find("'occ virtual pad'") != std::string::npos,
+        "an unknown name is refused, naming the devices seen: " + error);
   Harness h;
   occ::teleop::GamepadNode node(h.lcm, config);
   int64_t now = 0;
