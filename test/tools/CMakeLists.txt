@@ -38,3 +38,9 @@ add_test(NAME damaged_log_stops_report_and_replay
                  ${CMAKE_CURRENT_SOURCE_DIR}/damaged_log_test.py ${PROJECT_BINARY_DIR})
 set_tests_properties(damaged_log_stops_report_and_replay PROPERTIES LABELS integration
                      TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# ./occ bringup --sign-check on emulated drives behind the real bridge (private network).
+add_test(NAME bringup_sign_check_on_emulated_drives
+         COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/bringup_sign_check_test.sh
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(bringup_sign_check_on_emulated_drives PROPERTIES LABELS integration
+                     TIMEOUT 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
