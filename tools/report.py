@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""occ report: plots and summary tables from recorded simulator runs.
+"""occ report: plots and summary tables from recorded runs, with or without a simulator.
 
-For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlog):
+For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlog) of a
+simulator run (an occ_sim node with --track in run.json and OCC_SIM_TRUTH in the log):
   - the docs/DESIGN.md §8 measures, computed by occ_measure (the same C++ code the tests use);
   - torques.png: wheel torques of the four motors over time, edge windows shaded
     (like the thesis' Figures D.5-D.7), with the simulator's spring torques beside them;
@@ -10,6 +11,14 @@ For every RUN_DIR (a folder written by ./occ launch, with run.json and run.lcmlo
   - status.png: feedforward and feedback status over time.
 Then summary.json and summary.md over all runs, with reductions against the run named
 by --baseline (default "uncontrolled").
+
+A run without a simulator (the robot graph, config/graphs/robot.yaml, on real or emulated
+drives) has no ground truth: its measures come from the log alone (tools/robot_run.py), into
+robot_summary.json in its folder and a section of summary.md: commanded vs measured wheel
+speeds per motor, wheel torques from current and the front/rear fight per side, the
+feedforward's and the feedback's status, CAN status and bus load, node health (drops,
+restarts as counter resets), e-stops, and each announced edge placed on the leading wheels'
+travel; robot_speeds.png and robot_torques.png. No slip, no spring torque, no reductions.
 
 Every run's log is checked whole first (tools/occlog.py check_log): a damaged one (truncated,
 a broken sync word, a length running into the next event) stops the report before anything
@@ -27,6 +36,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import occlog  # noqa: E402
+import robot_run  # noqa: E402
 
 
 def check_logs(run_dirs):
@@ -44,6 +54,18 @@ def check_logs(run_dirs):
             print(f"occ report: {run_dir}: {e}", file=sys.stderr)
             return 1
     return 0
+
+
+def has_truth(run_dir):
+    """True if the log holds the simulator's ground truth (OCC_SIM_TRUTH)."""
+    return any(channel == "OCC_SIM_TRUTH" for _, channel, _, _ in
+               occlog.events(run_dir / "run.lcmlog"))
+
+
+def is_sim_run(run_info, run_dir):
+    """A simulator run: an occ_sim node with --track, and its truth in the log."""
+    sim = any(Path(a[0]).name == "occ_sim" and "--track" in a for a in run_info["nodes"].values())
+    return sim and has_truth(run_dir)
 
 
 def find_track(run_info):
@@ -243,8 +265,55 @@ def markdown(summary):
     return "\n".join(lines) + "\n"
 
 
+def report_sim_run(run_dir, info, args, runs, references, by_track):
+    """The simulator run's measures (occ_measure), its fight-free reference and plots."""
+    track = find_track(info)
+    runs[run_dir.name] = measure(run_dir, track, args.build)
+    cmd = reference_command(info, args.build)
+    if cmd and cmd not in by_track:
+        by_track[cmd] = fight_free_reference(cmd)
+    references[run_dir.name] = by_track.get(cmd)
+    if not args.no_plots:
+        plot_run(run_dir.name, run_dir, runs[run_dir.name], track, args.build)
+
+
+def report_robot_run(run_dir, info, args, robots):
+    """A run without a simulator: tools/robot_run.py's measures (robot_summary.json)."""
+    s = robot_run.measure(run_dir, info, args.build)
+    if not args.no_plots:
+        robot_run.plot(run_dir.name, run_dir, s)
+    s.pop("_ticks")
+    robots[run_dir.name] = s
+
+
+def robot_brief(s):
+    """A robot run's line in summary.json: its key figures; the rest in robot_summary.json."""
+    motors = s["speed"]["motors"]
+    return {"robot_summary": "robot_summary.json",
+            "steady_error_percent": [m["steady_error_percent"] for m in motors],
+            "rms_error_mm_s": [m["rms_error_mm_s"] for m in motors],
+            "fight_max_nm": {k: v["max_nm"] for k, v in s["torque"]["fight"].items()},
+            "estop_episodes": len(s["estop"]["episodes"]),
+            "announcements": len(s["announcements"]),
+            "restarts": {n: h["restarts"] for n, h in s["health"].items()}}
+
+
+def write_summary(out, runs, robots, args, references):
+    summary = summarise(runs, args.baseline, references)
+    summary["robot_runs"] = {name: robot_brief(s) for name, s in robots.items()}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    md = markdown(summary) if runs or not robots else "# OCC run summary\n"
+    for name, s in robots.items():
+        md += "\n" + robot_run.markdown(name, s)
+    (out / "summary.md").write_text(md)
+    print(md)
+    print(f"[report] {out / 'summary.md'}, {out / 'summary.json'}; plots in each run folder")
+
+
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                epilog="Runs without a simulator get the robot-run measures "
+                                       "(robot_summary.json; see the module docstring).")
     p.add_argument("runs", nargs="+", help="run folders")
     p.add_argument("--out", help="folder for summary.md/json (default: the runs' parent)")
     p.add_argument("--baseline", default="uncontrolled", help="run name reductions refer to")
@@ -253,30 +322,22 @@ def main():
     args = p.parse_args()
     if check_logs([Path(r) for r in args.runs]):
         return 1
-    runs, references, by_track = {}, {}, {}
+    runs, references, by_track, robots = {}, {}, {}, {}
     for r in args.runs:
         run_dir = Path(r)
         try:
             info = json.loads((run_dir / "run.json").read_text())
-            track = find_track(info)
-            runs[run_dir.name] = measure(run_dir, track, args.build)
-            cmd = reference_command(info, args.build)
-            if cmd and cmd not in by_track:
-                by_track[cmd] = fight_free_reference(cmd)
-            references[run_dir.name] = by_track.get(cmd)
-            if not args.no_plots:
-                plot_run(run_dir.name, run_dir, runs[run_dir.name], track, args.build)
-        except (OSError, ValueError, StopIteration, subprocess.CalledProcessError) as e:
+            if is_sim_run(info, run_dir):
+                report_sim_run(run_dir, info, args, runs, references, by_track)
+            else:
+                report_robot_run(run_dir, info, args, robots)
+        except (OSError, ValueError, KeyError, StopIteration,
+                subprocess.CalledProcessError) as e:
             print(f"occ report: {run_dir}: {e}", file=sys.stderr)
             return 1
     out = Path(args.out) if args.out else Path(args.runs[0]).resolve().parent
     out.mkdir(parents=True, exist_ok=True)
-    summary = summarise(runs, args.baseline, references)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    md = markdown(summary)
-    (out / "summary.md").write_text(md)
-    print(md)
-    print(f"[report] {out / 'summary.md'}, {out / 'summary.json'}; plots in each run folder")
+    write_summary(out, runs, robots, args, references)
     return 0
 
 
