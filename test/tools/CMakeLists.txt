@@ -38,3 +38,14 @@ add_test(NAME damaged_log_stops_report_and_replay
                  ${CMAKE_CURRENT_SOURCE_DIR}/damaged_log_test.py ${PROJECT_BINARY_DIR})
 set_tests_properties(damaged_log_stops_report_and_replay PROPERTIES LABELS integration
                      TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# ./occ report on a run of the robot graph without a simulator: the robot graph on emulated
+# drives (one private network namespace) drives straight_0p2m with an e-stop, a release and
+# an announcement; the report's robot_summary.json holds the four motors' speed errors
+# (steady within 1 %), the e-stop episode, the edge on the leading wheels' travel, the nodes'
+# health and no simulator-only measure. Timing-bound drive: it runs alone.
+add_test(NAME report_measures_robot_run_without_simulator
+         COMMAND ${OCC_NETNS_RUN} ${PROJECT_SOURCE_DIR}/.venv/bin/python
+                 ${CMAKE_CURRENT_SOURCE_DIR}/report_robot_run_test.py ${PROJECT_BINARY_DIR})
+set_tests_properties(report_measures_robot_run_without_simulator PROPERTIES LABELS integration
+                     TIMEOUT 120 RUN_SERIAL TRUE WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
