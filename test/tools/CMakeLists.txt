@@ -44,3 +44,14 @@ add_test(NAME bringup_sign_check_on_emulated_drives
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(bringup_sign_check_on_emulated_drives PROPERTIES LABELS integration
                      TIMEOUT 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# ./occ report on a run of the robot graph without a simulator: the robot graph on emulated
+# drives (one private network namespace) drives straight_0p2m with an e-stop, a release and
+# an announcement; the report's robot_summary.json holds the four motors' speed errors
+# (steady within 1 %), the e-stop episode, the edge on the leading wheels' travel, the nodes'
+# health and no simulator-only measure. Timing-bound drive: it runs alone.
+add_test(NAME report_measures_robot_run_without_simulator
+         COMMAND ${OCC_NETNS_RUN} ${PROJECT_SOURCE_DIR}/.venv/bin/python
+                 ${CMAKE_CURRENT_SOURCE_DIR}/report_robot_run_test.py ${PROJECT_BINARY_DIR})
+set_tests_properties(report_measures_robot_run_without_simulator PROPERTIES LABELS integration
+                     TIMEOUT 120 RUN_SERIAL TRUE WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
