@@ -189,6 +189,12 @@ void Supervisor::OnHealth(const occ::health_t& h) {
   for (auto& n : nodes_) {
     if (n.spec.name != h.node || n.pid < 0) continue;
     n.last_health_us = MonotonicUs();
+    // An e-stop is an event of the graph, shown whatever the status table's period.
+    const bool estop = h.state.rfind("E-STOP", 0) == 0, was = n.says.rfind("E-STOP", 0) == 0;
+    if (estop != was || (estop && h.state != n.says)) {
+      Event(n.spec.name + ": " + (estop ? h.state : "e-stop released (" + h.state + ")"));
+    }
+    n.says = h.state;
     if (h.ready && n.state == NodeState::kStarting) {
       n.state = NodeState::kReady;
       const double s = (n.last_health_us - n.started_us) / 1e6;
@@ -381,15 +387,15 @@ void Supervisor::SampleCpu() {
 void Supervisor::PrintStatus() {
   SampleCpu();
   const int64_t now = MonotonicUs();
-  std::fprintf(options_.out, "%-16s %-10s %-9s %7s %8s %6s %9s\n", "node", "host", "state", "pid",
-               "restarts", "cpu%", "health");
+  std::fprintf(options_.out, "%-16s %-10s %-9s %7s %8s %6s %9s  %s\n", "node", "host", "state",
+               "pid", "restarts", "cpu%", "health", "says");
   for (const auto& n : nodes_) {
     char age[32] = "-";
     if (n.last_health_us >= 0)
       std::snprintf(age, sizeof(age), "%.1fs", (now - n.last_health_us) / 1e6);
-    std::fprintf(options_.out, "%-16s %-10s %-9s %7d %8d %6.1f %9s\n", n.spec.name.c_str(),
+    std::fprintf(options_.out, "%-16s %-10s %-9s %7d %8d %6.1f %9s  %.40s\n", n.spec.name.c_str(),
                  n.spec.host.c_str(), ToString(n.state), static_cast<int>(n.pid), n.restarts,
-                 n.cpu_percent, age);
+                 n.cpu_percent, age, n.says.c_str());
   }
   std::fflush(options_.out);
 }

@@ -43,6 +43,7 @@ struct NodeRuntime {
   int last_exit = 0;            // exit status, or 128 + signal
   int64_t started_us = 0;       // monotonic
   int64_t last_health_us = -1;  // monotonic time of the last health message
+  std::string says;             // its health's state text ("running", "E-STOP by cli", ...)
   int64_t stop_sent_us = -1;
   double cpu_percent = 0.0;
   int64_t cpu_ticks = 0;

@@ -397,6 +397,11 @@ def estop_phase(binary, base_ns, emu, tmp, relaunch_robot, checks):
         time.sleep(0.02)
     say(f"e-stop released: shown from tick +{ticks_rel}, moving again "
         f"{'-' if resume is None else f'{1e3 * (resume - t_rel):.0f}'} ms after the release")
+    out.wait_for("] motor_bridge: e-stop released", 2.0)
+    shown = [line for line in out.lines if "] motor_bridge: E-STOP by cli" in line
+             or "] motor_bridge: e-stop released" in line]
+    checks.append(("estop.launcher_shows", len(shown) >= 2 and "E-STOP by cli" in shown[0]
+                   and "released" in shown[-1], f"the launcher's events: {shown}"))
     checks.append(("estop.released", rc_rel == 0 and resume is not None
                    and not (tmp / "estop.latch").exists(),
                    f"exit {rc_rel}, moving again: {resume is not None}, latch file left: "
