@@ -66,14 +66,17 @@ def write_results(path):
     """docs/results/robot_graph.md: this run's figures, as printed."""
     import platform
 
-    text = ["# The robot graph on two hosts, killed node by node", "",
+    text = ["# The robot graph on two hosts, killed node by node, e-stopped", "",
             "Printed by `OCC_ROBOT_GRAPH_RESULTS=docs/results/robot_graph.md "
             "test/launcher/robot_graph_test.sh` (ctest `robot_graph_on_two_hosts_survives_kills`; "
             "what it runs and checks: its docstring, docs/DESIGN.md §5). Times in ms from the "
             "SIGKILL: respawn = the launcher's \"started pid\", ready = its \"ready after\", "
             "stopped = every motor below 5 rad/s (0.6 mm/s at the rim), moving again = every "
             "motor above 10 rad/s. Teleop's loss is ramped out by planar control, not a stop of "
-            "the commands, so its stop has no bound.", "",
+            "the commands, so its stop has no bound. Then the e-stop (phase 3): the tick that "
+            "shows it counted from the first tick `occ_estop` saw after sending (+1 = within one "
+            "tick), held through a restart of the robot graph and a SIGKILL of the bridge, a "
+            "foreign release refused, the holder's release.", "",
             f"Machine: {platform.machine()}, {os.cpu_count()} cores, "
             f"{time.strftime('%Y-%m-%d')}.", "", "```"] + REPORT + ["```", ""]
     Path(path).write_text("\n".join(text))
