@@ -17,6 +17,7 @@ nodes:
     host: robot
     restart: always
     required: true  # its failure stops the graph: the drives' heartbeat then stops them
+    realtime_priority: 80  # its systemd unit runs it SCHED_FIFO (the CAN cycle)
     stop_timeout_s: 2
   - name: drivetrain
     command: occ_drivetrain --robot ${REPO}/config/robot.yaml --config ${REPO}/config/drivetrain.yaml --setpoint-channel OCC_WHEEL_FB

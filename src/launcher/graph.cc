@@ -77,6 +77,7 @@ NodeSpec ReadNode(const ConfigReader& c, const Vars& vars) {
   n.enabled = c.GetBool("enabled", true);
   n.check = c.GetBool("check", true);
   n.terminal = c.GetBool("terminal", false);
+  n.realtime_priority = static_cast<int>(c.GetInt("realtime_priority", 0, 0, 99));
   n.restart_delay_s = c.GetDouble("restart_delay_s", n.restart_delay_s, Range::Closed(0.0, 60.0));
   n.max_restart_delay_s = c.GetDouble("max_restart_delay_s", n.max_restart_delay_s,
                                       Range::Closed(n.restart_delay_s, 600.0));

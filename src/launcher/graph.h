@@ -24,6 +24,7 @@ struct NodeSpec {
   bool enabled = true;            // false: listed but not started (e.g. through a variable)
   bool check = true;              // false: a binary without --check (occ_launch --check)
   bool terminal = false;          // the operator's node: the launcher's terminal (stdin, stderr)
+  int realtime_priority = 0;      // > 0: SCHED_FIFO at this priority (the motor bridge's unit)
   // Restarts back off: the first after restart_delay_s, each next one twice as late, up to
   // max_restart_delay_s (back to the first delay after a run longer than that). More than
   // max_restarts within restart_window_s: the node is marked failed and not restarted.

@@ -3,6 +3,7 @@
 //   out: child processes with LCM_DEFAULT_URL set, per-node logs and run.lcmlog in
 //        the run folder, a live status table, exit 0 iff every node ended cleanly
 //   A graph with a simulator runs in a private network namespace (docs/DESIGN.md §4).
+#include <pwd.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,7 +38,7 @@ std::string Timestamp() {
 std::string SelfDir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
 
 struct Flags {
-  std::string graph_file, host, run_dir, lcm_url, emit_dir;
+  std::string graph_file, host, run_dir, lcm_url, emit_dir, systemd_user;
   bool allow_shared = false, no_isolation = false, no_record = false, check = false;
   double status_s = isatty(STDOUT_FILENO) ? 1.0 : 0.0;
   std::vector<std::string> sets;
@@ -63,7 +64,9 @@ void AddFlags(CLI::App& app, Flags* f) {
                "check the graph without starting it: every node parses its flags and loads "
                "its files (<node> --check); exit 2 naming each node that fails");
   app.add_option("--emit-systemd", f->emit_dir,
-                 "write systemd units for --host's nodes to DIR and exit");
+                 "write systemd units for --host's nodes (and the recorder) to DIR and exit");
+  app.add_option("--systemd-user", f->systemd_user,
+                 "User= of the units (default: the user running occ_launch)");
 }
 
 // The graph with the --set variables and --lcm-url applied; nothing (after an error message)
@@ -92,8 +95,18 @@ std::optional<occ::launch::Graph> LoadGraphWithFlags(const Flags& flags) {
 int EmitSystemd(const occ::launch::Graph& graph, const Flags& flags, const std::string& repo_dir,
                 const std::string& bin_dir) {
   fs::create_directories(flags.emit_dir);
-  for (const auto& p :
-       occ::launch::EmitSystemdUnits(graph, flags.host, flags.emit_dir, repo_dir, bin_dir)) {
+  occ::launch::SystemdOptions o;
+  o.host = flags.host;
+  o.dir = flags.emit_dir;
+  o.repo_dir = repo_dir;
+  o.bin_dir = bin_dir;
+  o.logger = (fs::path(OCC_LCM_BIN_DIR) / "lcm-logger").string();
+  o.user = flags.systemd_user;
+  if (o.user.empty()) {
+    const passwd* pw = getpwuid(geteuid());
+    o.user = pw != nullptr ? pw->pw_name : "root";
+  }
+  for (const auto& p : occ::launch::EmitSystemdUnits(graph, o)) {
     std::printf("wrote %s\n", p.c_str());
   }
   return 0;

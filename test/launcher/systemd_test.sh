@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Emits systemd units for every host of every shipped graph; systemd-analyze verify
-# must accept them.
+# must accept them. The robot's units: the graph's restart limit (StartLimitIntervalSec,
+# StartLimitBurst), Restart=on-failure, User=, SCHED_FIFO for the motor bridge, a recorder.
 set -uo pipefail
 launch=$1 graphs=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -21,4 +22,16 @@ for dir in "$tmp"/*/; do
     echo "FAIL $dir: $out"; status=1
   fi
 done
+bridge=$tmp/robot-robot/occ-robot-motor_bridge.service
+for want in "StartLimitIntervalSec=60" "StartLimitBurst=6" "Restart=on-failure" "User=" \
+    "CPUSchedulingPolicy=fifo" "CPUSchedulingPriority=80" "StateDirectory=occ/robot"; do
+  if grep -q "^$want" "$bridge"; then echo "ok   $want in $(basename "$bridge")"
+  else echo "FAIL $want missing in $bridge"; status=1; fi
+done
+recorder=$tmp/robot-robot/occ-robot-recorder.service
+if grep -q '^ExecStart=.*lcm-logger -q -s .*/var/lib/occ/robot/run-%%Y%%m%%d' "$recorder"; then
+  echo "ok   recorder unit: lcm-logger into /var/lib/occ/robot, one file per start"
+else
+  echo "FAIL recorder unit: $(grep ExecStart "$recorder" 2>&1)"; status=1
+fi
 exit $status
