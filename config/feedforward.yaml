@@ -16,4 +16,5 @@ limits:
   max_plan_speed_m_s: 0.5  # plans beyond (or non-finite) are rejected: zero, disabled
   max_distance_m: 2.0      # announcements farther ahead are rejected
   abort_backoff_m: 0.2     # the robot backed off this far before the edge -> cancel
+  max_table_rows: 50000    # an announced profile's table (5 m at 0.1 mm): longer ones are refused
   thesis_max_ratio: 3.0    # thesis modes only: eq. 3.2 -> infinity at concave 90°; cap

@@ -34,6 +34,7 @@ FeedforwardConfig Read(const ConfigReader& c, const RobotConfig& robot) {
         l.GetDouble("max_plan_speed_m_s", cfg.max_plan_speed_m_s, Range::Positive());
     cfg.max_distance_m = l.GetDouble("max_distance_m", cfg.max_distance_m, Range::Positive());
     cfg.abort_backoff_m = l.GetDouble("abort_backoff_m", cfg.abort_backoff_m, Range::Positive());
+    cfg.max_table_rows = l.GetInt("max_table_rows", cfg.max_table_rows, 1000, 20000000);
     cfg.thesis_max_ratio =
         l.GetDouble("thesis_max_ratio", cfg.thesis_max_ratio, Range::Closed(1.0, 100.0));
     l.Finish();

@@ -92,6 +92,10 @@ std::string FeedforwardController::Validate(const Obstacle& o) const {
     return "size_m = " + Number(o.size_m) + ": a step needs a height in [-0.5, 0.5] m, not 0";
   }
   if (k == "spec" && o.spec.empty()) return "kind 'spec' without a spec";
+  if (o.spec.size() > kMaxSpecChars) {
+    return "spec of " + std::to_string(o.spec.size()) + " characters, more than " +
+           std::to_string(kMaxSpecChars);
+  }
   if (config_.mode != Mode::kExact && k != "concave" && k != "convex" && k != "iprofile") {
     return std::string("mode ") + ToString(config_.mode) +
            " has formulas for concave, convex and iprofile only, not '" + k + "'";
@@ -105,6 +109,14 @@ std::string FeedforwardController::Prepare(const Obstacle& o, Crossing* x) const
   x->obstacle = o;
   try {
     const kin::OffsetPath path(kin::ProfileFromSpec(SpecOf(o)), config_.wheel_radius_m);
+    // The table is built here, inside the node's LCM handler: an announcement from the
+    // network must not ask for an unbounded one (the table runs until the rear wheel is
+    // 4 wheel distances past the profile's end, one row per table step).
+    const double rows = (path.s_max_m() + 4 * config_.wheel_distance_m) / config_.table_step_m;
+    if (!(rows <= static_cast<double>(config_.max_table_rows))) {
+      return "profile of " + Number(path.s_max_m()) + " m needs " + Number(std::ceil(rows)) +
+             " table rows, more than max_table_rows " + std::to_string(config_.max_table_rows);
+    }
     x->table = kin::ConfigurationTable::Build(path, config_.wheel_distance_m, config_.table_step_m);
   } catch (const kin::ProfileError& e) {
     return e.what();

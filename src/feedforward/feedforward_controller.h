@@ -51,11 +51,16 @@ struct FeedforwardConfig {
   double step_threshold = 0.02;     // per-tick change of a normalised set-point that is a step
   double max_plan_speed_m_s = 0.5;  // plans beyond this (or non-finite) are rejected
   double max_distance_m = 2.0;      // announcements farther ahead are rejected
-  double abort_backoff_m = 0.2;     // cancel if the robot backs off this far from the start
-  double thesis_max_ratio = 3.0;    // thesis modes: follower <= this * leader (eq. 3.2 -> inf)
-  double stale_timeout_s = 0.020;   // wheel state older than the plan by more -> unusable
-  double max_step_s = 0.05;         // upper bound on one plan's dt (a gap in the plans)
+  // An announced profile's table: at most this many rows (50 000: 5 m of path at 0.1 mm,
+  // built in ~15 ms); longer ones are refused. Its SPEC: at most kMaxSpecChars.
+  int64_t max_table_rows = 50000;
+  double abort_backoff_m = 0.2;    // cancel if the robot backs off this far from the start
+  double thesis_max_ratio = 3.0;   // thesis modes: follower <= this * leader (eq. 3.2 -> inf)
+  double stale_timeout_s = 0.020;  // wheel state older than the plan by more -> unusable
+  double max_step_s = 0.05;        // upper bound on one plan's dt (a gap in the plans)
 };
+
+inline constexpr size_t kMaxSpecChars = 4096;
 
 struct Obstacle {
   std::string source;

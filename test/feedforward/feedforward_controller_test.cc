@@ -301,6 +301,14 @@ TEST(Feedforward, BadAnnouncementsAreRejectedAndThePlanPassesThrough) {
   Obstacle fold = Announcement("spec", 0, 0, 0.1);
   fold.spec = "poly:-300,0;0,0;-150,259.8";
   EXPECT_NE(ff.Announce(fold).find("folds"), std::string::npos);
+  // A network-supplied profile is bounded: a 2 km plate would need 20 M table rows (~6 s and
+  // ~1.3 GB inside the LCM handler); refused by its size before anything is built, as is
+  // an oversized SPEC text.
+  Obstacle huge = Announcement("spec", 0, 0, 0.1);
+  huge.spec = "poly:-300,0;0,0;2000000,0";
+  EXPECT_NE(ff.Announce(huge).find("more than max_table_rows 50000"), std::string::npos);
+  huge.spec = "poly:" + std::string(5000, '0');
+  EXPECT_NE(ff.Announce(huge).find("more than 4096"), std::string::npos);
   EXPECT_FALSE(ff.active());
   ScriptedRobot robot("flat", 1);
   const WheelState st = robot.At(0);
