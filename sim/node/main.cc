@@ -60,6 +60,12 @@ int main(int argc, char** argv) {
   app.add_option("--lockstep-timeout-ms", timeout_ms,
                  "lockstep: wait this long for a command, then keep the last one (counted)")
       ->check(CLI::Range(1, 600000));
+  double watchdog_ms = 20.0;
+  app.add_option("--watchdog-ms", watchdog_ms,
+                 "realtime: a command older than this sets the drives' targets to 0, as the "
+                 "motor bridge's watchdog (config/motor_bridge.yaml watchdog_ms)")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--substep-s", substep_s, "maximum integration substep")
       ->check(CLI::Range(1e-6, 0.01));
   bool check = false, allow_shared = false;
@@ -92,6 +98,7 @@ int main(int argc, char** argv) {
     no.duration_s = duration_s;
     no.announce_obstacles = announce;
     no.lockstep_timeout = std::chrono::milliseconds(timeout_ms);
+    no.watchdog_s = watchdog_ms * 1e-3;
     no.track_name = std::filesystem::path(track_file).filename().string();
     occ::sim::SimNode node(&lcm, &sim, no);
     spdlog::info("occ_sim: {} on {} at {} Hz ({}), seed {}", robot_file, track_file, rate_hz, mode,

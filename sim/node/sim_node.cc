@@ -79,6 +79,9 @@ void SimNode::PublishTick() {
     }
   }
   occ::motor_state_t state = ToLcm(r);
+  if (command_stale_) {
+    for (int32_t& bits : state.status) bits |= motor_status::kCommandStale;
+  }
   if (estop_.engaged()) {
     for (int32_t& bits : state.status) {
       bits = (bits & ~motor_status::kOperationEnabled) | motor_status::kEstop;
@@ -144,10 +147,13 @@ int SimNode::Run(const std::atomic<bool>& stop) {
       }
     }
     const int64_t t0 = MonotonicUs();
-    // Under an e-stop the drives hold zero speed, as the bridge's Quick Stop makes them.
+    // Under an e-stop the drives hold zero speed, as the bridge's Quick Stop makes them; in
+    // realtime a stale command is a target of zero, as the bridge's watchdog makes it.
+    const int64_t watchdog_ticks = std::llround(options_.watchdog_s / sim_->tick_s());
+    command_stale_ = options_.mode == Mode::kRealtime && seq - command_.seq > watchdog_ticks;
     const std::array<double, kNumWheels> zero{};
-    sim_->Step(estop_.engaged() ? zero : command_.velocity_rad_s,
-               command_.enable || estop_.engaged());
+    const bool hold = estop_.engaged() || command_stale_;
+    sim_->Step(hold ? zero : command_.velocity_rad_s, command_.enable || estop_.engaged());
     counters_.RecordStep(double(MonotonicUs() - t0));
     PublishTick();
     PublishHealth(false);

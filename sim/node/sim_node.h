@@ -6,7 +6,7 @@
 //   simulated drives hold zero speed and report kEstop, not Operation Enabled
 // lockstep: tick k+1 is computed only when the command for tick k arrives (or after a
 // reported, counted timeout, keeping the last command). realtime: one tick per period of
-// the wall clock with the newest command.
+// the wall clock with the newest command, zero targets once it is older than watchdog_s.
 #pragma once
 
 #include <atomic>
@@ -31,6 +31,9 @@ struct SimNodeOptions {
   double duration_s = 0.0;  // simulated seconds; 0 = until the track's end is reached
   bool announce_obstacles = true;
   std::chrono::milliseconds lockstep_timeout{1000};
+  // realtime: a command answering a tick older than this sets every target to 0 and
+  // reports kCommandStale, as the motor bridge's watchdog does (lockstep keeps waiting).
+  double watchdog_s = 0.020;
   std::string track_name;  // for obstacle_t.source ("track:<file>")
 };
 
@@ -63,6 +66,7 @@ class SimNode {
   int64_t next_health_us_ = 0;
   Throttle log_throttle_;
   Estop estop_;
+  bool command_stale_ = false;  // realtime watchdog: the newest command is too old
 };
 
 }  // namespace occ::sim

@@ -46,5 +46,7 @@ set_tests_properties(robot_graph_on_two_hosts_survives_kills
 add_test(NAME drive_graph_keyboard_in_pty
          COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/drive_pty_test.py
                  ${PROJECT_BINARY_DIR})
+# Real time, with the simulator's 20 ms command watchdog: a loaded host would starve the
+# cascade past it and the robot would stop, as the real one would; it runs alone.
 set_tests_properties(drive_graph_keyboard_in_pty PROPERTIES LABELS integration TIMEOUT 120
-                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+                     RUN_SERIAL TRUE WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -25,6 +25,7 @@ struct Responder {
   // Operator e-stop messages to send before answering these ticks: (tick, source, engaged).
   std::vector<std::tuple<int64_t, std::string, bool>> estops;
   std::vector<std::pair<int32_t, double>> seen;  // per tick: status[0], velocity[0]
+  int64_t silent_from = -1;  // from this tick on, no more commands (the stack died)
 
   void Attach() {
     Subscribe<occ::motor_state_t>(*lcm, channel::kMotorState, 100,
@@ -59,7 +60,7 @@ struct Responder {
       for (double& v : forged.velocity_rad_s) v = -v;  // backwards
       lcm->publish(channel::kMotorCmd, &forged);
     }
-    lcm->publish(channel::kMotorCmd, &c);
+    if (silent_from < 0 || m.seq < silent_from) lcm->publish(channel::kMotorCmd, &c);
   }
 };
 
@@ -129,6 +130,36 @@ TEST(SimNode, EstopHoldsTheDrivesUntilItsSourceReleasesIt) {
   EXPECT_FALSE(after.first & motor_status::kEstop);
   EXPECT_TRUE(motor_status::Usable(after.first));
   EXPECT_NEAR(after.second, moving, 0.05 * std::fabs(moving)) << "follows again";
+}
+
+// Realtime: when the commands stop, the simulated drives' targets go to zero after the
+// watchdog (20 ms), as the motor bridge makes the real ones, and the robot stops; the
+// ticks say kCommandStale.
+TEST(SimNode, RealtimeWatchdogStopsTheDrivesWhenCommandsStop) {
+  lcm::LCM lcm("memq://");
+  const RobotConfig robot = testing::ShippedRobot();
+  const Track track = LoadTrack("sim/tracks/flat.yaml");
+  SimOptions so;
+  Simulator sim(robot, track, so);
+  SimNodeOptions no;
+  no.mode = Mode::kRealtime;
+  no.duration_s = 0.8;
+  no.announce_obstacles = false;
+  SimNode node(&lcm, &sim, no);
+  Responder r(&lcm, robot);
+  const int64_t per_s = std::llround(1.0 / so.tick_s);
+  r.silent_from = per_s / 2;
+  r.Attach();
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(node.Run(stop), 0);
+  ASSERT_GT(static_cast<int64_t>(r.seen.size()), r.silent_from + per_s / 10);
+  const double moving = r.seen[r.silent_from].second;
+  ASSERT_GT(std::fabs(moving), 1.0);
+  const int64_t watchdog = std::llround(0.020 / so.tick_s);
+  EXPECT_FALSE(r.seen[r.silent_from + watchdog - 1].first & motor_status::kCommandStale);
+  EXPECT_TRUE(r.seen[r.silent_from + watchdog + 2].first & motor_status::kCommandStale);
+  // Standstill (5 % of the speed) within 100 ms of the last command.
+  EXPECT_LT(std::fabs(r.seen[r.silent_from + per_s / 10].second), 0.05 * std::fabs(moving));
 }
 
 TEST(SimNode, NonFiniteCommandsAreRejectedCountedAndTheTickGoesOn) {
