@@ -38,6 +38,15 @@ add_test(NAME damaged_log_stops_report_and_replay
                  ${CMAKE_CURRENT_SOURCE_DIR}/damaged_log_test.py ${PROJECT_BINARY_DIR})
 set_tests_properties(damaged_log_stops_report_and_replay PROPERTIES LABELS integration
                      TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# ./occ export: a log of every channel to MCAP, read back with the mcap reader (every
+# message, in order, every field equal to the LCM decode, each fitting its JSON Schema) and
+# to CSV; a damaged log stops it with the file and byte offset, nothing written. Exits 77
+# (skipped) only if the mcap package is missing from the venv.
+add_test(NAME export_writes_mcap_and_csv
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python
+                 ${CMAKE_CURRENT_SOURCE_DIR}/export_test.py ${PROJECT_BINARY_DIR})
+set_tests_properties(export_writes_mcap_and_csv PROPERTIES LABELS integration TIMEOUT 60
+                     SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # ./occ bringup --sign-check on emulated drives behind the real bridge (private network).
 add_test(NAME bringup_sign_check_on_emulated_drives
          COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/bringup_sign_check_test.sh
