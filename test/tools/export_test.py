@@ -8,7 +8,8 @@ and publish_time, on a topic named as its channel; every field equals the LCM de
 message's JSON fits its channel's JSON Schema, which equals the one the build generates
 (tools/lcm_schema.py). The CSV export has one file per channel with a row per message and
 the same values. A log truncated mid-payload stops both exports (exit 1) with an error
-naming the file, the event and its byte offset, and nothing is written.
+naming the file, the event and its byte offset, and nothing is written. Every path that
+the Foxglove layout config/foxglove/occ.json plots is a field of the exported JSON.
 
 In ctest as export_writes_mcap_and_csv (test/tools/CMakeLists.txt):
   .venv/bin/python test/tools/export_test.py BUILD
@@ -19,6 +20,7 @@ import csv
 import json
 import math
 import random
+import re
 import subprocess
 import sys
 import tempfile
@@ -212,6 +214,28 @@ def check_damaged(tmp, build, intact):
     print(f"ok: damaged log: {err.strip()}")
 
 
+def leaves(node):
+    return [node] if isinstance(node, str) else leaves(node["first"]) + leaves(node["second"])
+
+
+def check_layout(schemas):
+    """config/foxglove/occ.json: every panel placed once, and every plotted path a field
+    of its topic's JSON (as the schemas describe it)."""
+    layout = json.loads((ROOT / "config" / "foxglove" / "occ.json").read_text())
+    placed = leaves(layout["layout"])
+    assert sorted(placed) == sorted(layout["configById"]), "layout and panels differ"
+    paths = [p["value"] for c in layout["configById"].values() for p in c.get("paths", [])]
+    paths += [c["topicPath"] for c in layout["configById"].values() if "topicPath" in c]
+    for path in paths:
+        m = re.fullmatch(r'(\w+)(\{node=="\w+"\})?((?:\.\w+)*)', path)
+        assert m and m.group(1) in occlog.CHANNEL_TYPES, f"layout: {path}: no such topic"
+        schema = schemas[occlog.CHANNEL_TYPES[m.group(1)]]
+        for key in filter(None, m.group(3).split(".")):
+            assert key in schema.get("properties", {}), f"layout: {path}: no field {key}"
+            schema = schema["properties"][key]
+    print(f"ok: the Foxglove layout's {len(paths)} paths are fields of the export")
+
+
 def main():
     try:
         import mcap  # noqa: F401
@@ -225,6 +249,7 @@ def main():
         run.mkdir()
         written = write_log(run / "run.lcmlog", build)
         schemas = built_schemas(tmp)
+        check_layout(schemas)
         rc, out, err = export(build, run)
         assert rc == 0, f"export: exit {rc}\n{out}{err}"
         assert "skipped 3 messages of unknown channels: SOMEONE_ELSE (3)" in out, out
