@@ -23,6 +23,7 @@
 #include "calib/run_data.h"
 #include "common/config.h"
 #include "common/lcm_log.h"
+#include "common/share.h"
 #include "feedback/feedback_config.h"
 
 namespace {
@@ -53,8 +54,9 @@ bool Plot(const std::string& python, const std::string& dir) {
 // The command line.
 struct Flags {
   std::vector<std::string> logs;
-  std::string out = "out/calibration/calibration.yaml", robot_file = "config/robot.yaml";
-  std::string plot_python, feedback_config = "config/feedback.yaml";
+  std::string out = "out/calibration/calibration.yaml",
+              robot_file = occ::ResolveShared("config/robot.yaml");
+  std::string plot_python, feedback_config = occ::ResolveShared("config/feedback.yaml");
   bool skip_bad = false, quiet = false;
   occ::calib::MotorFitOptions options;
   occ::calib::FeedbackFitOptions fb_options;

@@ -25,17 +25,18 @@
 #include "canopen/local_bus.h"
 #include "common/config.h"
 #include "common/node.h"
+#include "common/share.h"
 #include "motor_bridge/motor_bridge_config.h"
 
 namespace occ::can_emulator {
 namespace {
 
 struct Flags {
-  std::string config = "config/motor_bridge.yaml";
+  std::string config = occ::ResolveShared("config/motor_bridge.yaml");
   std::string interface = "vcan0";
   bool allow_real_interface = false;
   std::string plant = "first-order";
-  std::string robot = "config/robot.yaml";
+  std::string robot = occ::ResolveShared("config/robot.yaml");
   std::string track;
   std::string control;
   double rate_hz = 1000.0;

@@ -13,6 +13,7 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "sim/node/sim_node.h"
 
 namespace {
@@ -36,7 +37,8 @@ bool RefusedOnSharedNetwork(const std::string& url, bool allow_shared) {
 
 int main(int argc, char** argv) {
   CLI::App app{"OCC physics simulator: publishes OCC_MOTOR_STATE like the motor bridge"};
-  std::string track_file, robot_file = "config/robot.yaml", mode = "realtime", lcm_url;
+  std::string track_file, robot_file = occ::ResolveShared("config/robot.yaml"), mode = "realtime",
+                          lcm_url;
   double rate_hz = 500.0, duration_s = 0.0, substep_s = 0.0005;
   uint64_t seed = 1;
   bool announce = true;

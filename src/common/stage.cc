@@ -6,6 +6,7 @@
 
 #include "common/config.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 
 namespace occ {
 
@@ -58,7 +59,7 @@ int RunStages(lcm::LCM& lcm, const std::string& process_name,
 
 int RunStageMain(Stage& stage, const std::string& about, int argc, char** argv) {
   CLI::App app{about};
-  std::string lcm_url, robot_file = "config/robot.yaml";
+  std::string lcm_url, robot_file = occ::ResolveShared("config/robot.yaml");
   int queue = kControlQueue;
   bool check = false;
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback)");

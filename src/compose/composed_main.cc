@@ -15,6 +15,7 @@
 #include "common/node.h"
 #include "common/node_flags.h"
 #include "common/robot_config.h"
+#include "common/share.h"
 #include "common/stage.h"
 #include "drivetrain/drivetrain_stage.h"
 #include "feedback/feedback_stage.h"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "OCC composed stages: planar control, feedforward, feedback and the drivetrain manager "
       "(any subset) in one process on one LCM instance"};
-  std::string lcm_url, name = "composed", robot_file = "config/robot.yaml";
+  std::string lcm_url, name = "composed", robot_file = occ::ResolveShared("config/robot.yaml");
   std::vector<std::string> chosen;
   int queue = occ::kControlQueue;
   bool check = false;

@@ -8,6 +8,7 @@
 
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "drivetrain/drivetrain_manager.h"
 #include "drivetrain/drivetrain_node.h"
 
@@ -48,7 +49,7 @@ class DrivetrainStage final : public Stage {
   }
 
  private:
-  std::string config_file_ = "config/drivetrain.yaml";
+  std::string config_file_ = occ::ResolveShared("config/drivetrain.yaml");
   std::string calibration_;  // "": the robot file's motor constants
   std::string setpoint_channel_ = channel::kWheelFb;
   double sync_wait_s_ = -1.0;  // < 0: the config's

@@ -8,6 +8,7 @@
 
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "feedback/feedback_config.h"
 #include "feedback/feedback_controller.h"
 #include "feedback/feedback_node.h"
@@ -44,7 +45,7 @@ class FeedbackStage final : public Stage {
   }
 
  private:
-  std::string config_file_ = "config/feedback.yaml";
+  std::string config_file_ = occ::ResolveShared("config/feedback.yaml");
   std::string calibration_;  // "": none
   std::string mode_;         // "": the config's
   std::string input_ = channel::kWheelFf;

@@ -20,6 +20,7 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/robot_config.h"
+#include "common/share.h"
 #include "feedforward/feedforward_config.h"
 #include "feedforward/feedforward_controller.h"
 #include "occ/feedforward_status_t.hpp"
@@ -35,8 +36,8 @@ struct Flags {
   double distance_m = 0.05;
   int direction = 1;
   std::string source = "operator";
-  std::string robot = "config/robot.yaml";
-  std::string feedforward_config = "config/feedforward.yaml";
+  std::string robot = occ::ResolveShared("config/robot.yaml");
+  std::string feedforward_config = occ::ResolveShared("config/feedforward.yaml");
   std::string mode;  // the feedforward's --mode, if the graph gives one
   std::string lcm_url;
   double wait_s = 1.0;

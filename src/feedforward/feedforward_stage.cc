@@ -8,6 +8,7 @@
 
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "feedforward/feedforward_config.h"
 #include "feedforward/feedforward_controller.h"
 #include "feedforward/feedforward_node.h"
@@ -39,7 +40,7 @@ class FeedforwardStage final : public Stage {
   }
 
  private:
-  std::string config_file_ = "config/feedforward.yaml";
+  std::string config_file_ = occ::ResolveShared("config/feedforward.yaml");
   std::string mode_;  // "": the config's
   std::string input_ = channel::kWheelPlan;
   std::string output_ = channel::kWheelFf;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/robot_config.h"
+#include "common/share.h"
 #include "kinematics/configuration.h"
 
 namespace {
@@ -43,7 +44,7 @@ void PrintSummary(const occ::kin::OffsetPath& path, const occ::kin::Configuratio
 
 int main(int argc, char** argv) {
   CLI::App app{"OCC kinematics: speed ratios of a rigid two-axle robot over a plate profile"};
-  std::string spec, robot_file = "config/robot.yaml";
+  std::string spec, robot_file = occ::ResolveShared("config/robot.yaml");
   double step_mm = 0.1;
   bool csv = false;
   app.add_option("--profile", spec,

@@ -21,6 +21,7 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "motor_bridge/estop_latch.h"
 #include "motor_bridge/motor_bridge.h"
 #include "motor_bridge/motor_bridge_config.h"
@@ -31,8 +32,8 @@ namespace occ::motor_bridge {
 namespace {
 
 struct Flags {
-  std::string config = "config/motor_bridge.yaml";
-  std::string robot = "config/robot.yaml";
+  std::string config = occ::ResolveShared("config/motor_bridge.yaml");
+  std::string robot = occ::ResolveShared("config/robot.yaml");
   std::string interface;
   std::string estop_latch;
   bool virtual_bus = false;

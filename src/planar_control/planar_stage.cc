@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "planar_control/planar_controller.h"
 #include "planar_control/planar_node.h"
 
@@ -38,7 +39,7 @@ class PlanarStage final : public Stage {
   }
 
  private:
-  std::string config_file_ = "config/planar_control.yaml";
+  std::string config_file_ = occ::ResolveShared("config/planar_control.yaml");
   bool sync_from_start_ = false;
   double sync_wait_s_ = -1.0;  // < 0: the config's
   std::optional<PlanarConfig> config_;

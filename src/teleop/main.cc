@@ -12,6 +12,7 @@
 #include "common/config.h"
 #include "common/node.h"
 #include "common/node_flags.h"
+#include "common/share.h"
 #include "teleop/raw_terminal.h"
 #include "teleop/teleop_node.h"
 
@@ -19,7 +20,7 @@ namespace {
 
 struct Flags {
   std::string lcm_url;
-  std::string config = "config/teleop.yaml";
+  std::string config = occ::ResolveShared("config/teleop.yaml");
   std::string source;
   std::string mission;
   std::string clock = "ticks";

@@ -9,11 +9,12 @@
 #include <fstream>
 
 #include "common/config.h"
+#include "common/share.h"
 #include "tools/run_measures.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"docs/DESIGN.md §8 measures of a recorded simulator run"};
-  std::string log, track, robot_file = "config/robot.yaml", out, series;
+  std::string log, track, robot_file = occ::ResolveShared("config/robot.yaml"), out, series;
   app.add_option("--log", log, "run.lcmlog of the run")->required()->check(CLI::ExistingFile);
   app.add_option("--track", track, "track file the run used")->required()->check(CLI::ExistingFile);
   app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);

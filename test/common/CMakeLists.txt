@@ -2,6 +2,7 @@ occ_test(common_config_test SOURCES config_test.cc robot_config_test.cc DEPS occ
 occ_test(common_lcm_memq_test SOURCES lcm_memq_test.cc DEPS occ_common)
 occ_test(common_tick_join_test SOURCES tick_join_test.cc DEPS occ_common)
 occ_test(common_tick_clock_test SOURCES tick_clock_test.cc DEPS occ_common)
+occ_test(common_share_test SOURCES share_test.cc DEPS occ_common)
 
 occ_executable(occ_lcm_exchange SOURCES lcm_exchange_tool.cc DEPS occ_common)
 
