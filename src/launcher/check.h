@@ -19,7 +19,7 @@ struct NodeCheck {
 
 struct CheckOptions {
   std::string host;      // only this host's nodes ("": all)
-  std::string repo_dir;  // ${REPO}
+  std::string repo_dir;  // ${REPO} and ${OCC_SHARE}
   std::string bin_dir;   // the build's bin/ (node binaries without a '/')
   double timeout_s = 10.0;
 };

@@ -19,10 +19,10 @@ Restart ParseRestart(const ConfigReader& c) {
   return Restart::kNever;
 }
 
-// Replaces every ${NAME} of `vars` in one string value; ${RUN_DIR}, ${REPO} and ${BUILD}
-// are left for Expand() at spawn time. Throws naming an undeclared variable.
+// Replaces every ${NAME} of `vars` in one string value; ${RUN_DIR}, ${REPO}, ${OCC_SHARE}
+// and ${BUILD} are left for Expand() at spawn time. Throws naming an undeclared variable.
 std::string Substitute(const std::string& value, const Vars& vars, const std::string& origin) {
-  static const std::set<std::string> kSpawnTime = {"RUN_DIR", "REPO", "BUILD"};
+  static const std::set<std::string> kSpawnTime = {"RUN_DIR", "REPO", "OCC_SHARE", "BUILD"};
   std::string out;
   size_t i = 0;
   while (i < value.size()) {
@@ -184,6 +184,7 @@ std::vector<std::string> Expand(const std::vector<std::string>& argv, const std:
   for (auto& a : out) {
     ReplaceAll(&a, "${RUN_DIR}", run_dir);
     ReplaceAll(&a, "${REPO}", repo);
+    ReplaceAll(&a, "${OCC_SHARE}", repo);
     ReplaceAll(&a, "${BUILD}", build);
   }
   return out;

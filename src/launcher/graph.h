@@ -57,7 +57,8 @@ using Vars = std::map<std::string, std::string>;
 Graph LoadGraph(const std::string& path, const Vars& overrides = {});
 Graph ParseGraph(const std::string& yaml, const std::string& origin, const Vars& overrides = {});
 
-// Replaces ${RUN_DIR}, ${REPO} and ${BUILD} in every argument.
+// Replaces ${RUN_DIR}, ${REPO} and ${BUILD} in every argument. ${OCC_SHARE} is another name
+// for ${REPO}: the checkout's root, or <prefix>/share/occ where occ_launch is installed.
 std::vector<std::string> Expand(const std::vector<std::string>& argv, const std::string& run_dir,
                                 const std::string& repo, const std::string& build);
 

@@ -17,6 +17,7 @@
 
 #include "common/config.h"
 #include "common/node.h"
+#include "common/share.h"
 #include "launcher/check.h"
 #include "launcher/graph.h"
 #include "launcher/isolation.h"
@@ -36,6 +37,19 @@ std::string Timestamp() {
 
 std::string SelfDir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
 
+// ${REPO} / ${OCC_SHARE}: <prefix>/share/occ (or $OCC_SHARE) where occ_launch is installed,
+// else the working directory (the checkout's root, as in the build tree).
+std::string RepoDir() {
+  const std::string share = occ::InstalledShareDir();
+  return share.empty() ? fs::current_path().string() : share;
+}
+
+// The lcm-logger installed next to occ_launch, else the venv's one found at configure time.
+fs::path LcmLogger(const std::string& bin_dir) {
+  const fs::path installed = fs::path(bin_dir) / "lcm-logger";
+  return fs::exists(installed) ? installed : fs::path(OCC_LCM_BIN_DIR) / "lcm-logger";
+}
+
 struct Flags {
   std::string graph_file, host, run_dir, lcm_url, emit_dir;
   bool allow_shared = false, no_isolation = false, no_record = false, check = false;
@@ -46,6 +60,7 @@ struct Flags {
 void AddFlags(CLI::App& app, Flags* f) {
   app.add_option("graph", f->graph_file, "graph file, e.g. config/graphs/sim.yaml")
       ->required()
+      ->transform([](std::string path) { return occ::ResolveShared(path); })
       ->check(CLI::ExistingFile);
   app.add_option("--host", f->host, "start only the nodes of this host");
   app.add_option("--run-dir", f->run_dir,
@@ -150,7 +165,7 @@ int Supervise(const occ::launch::Graph& graph, const Flags& flags, const std::st
   opt.lcm_url = graph.lcm_url;
   opt.status_period_s = flags.status_s;
   if (!flags.no_record) {
-    opt.logger = fs::path(OCC_LCM_BIN_DIR) / "lcm-logger";
+    opt.logger = LcmLogger(bin_dir);
   }
   std::printf("[launch] graph %s, run folder %s, LCM %s%s\n", graph.name.c_str(),
               opt.run_dir.c_str(), graph.lcm_url.c_str(),
@@ -169,7 +184,7 @@ int main(int argc, char** argv) {
   const std::optional<occ::launch::Graph> graph = LoadGraphWithFlags(flags);
   if (!graph) return 2;
   const std::string bin_dir = SelfDir();
-  const std::string repo_dir = fs::current_path().string();
+  const std::string repo_dir = RepoDir();
   if (!flags.emit_dir.empty()) return EmitSystemd(*graph, flags, repo_dir, bin_dir);
   if (flags.check) return Check(*graph, flags, repo_dir, bin_dir) ? 0 : 2;
   if (!IsolatedEnough(*graph, flags, argc, argv, bin_dir)) return 2;

@@ -40,6 +40,16 @@ TEST(Graph, ExpandsRunDirRepoAndBuild) {
             (std::vector<std::string>{"x", "/r/a.log", "/src/config//b"}));
 }
 
+TEST(Graph, OccShareIsAnotherNameForRepoAtSpawnTime) {
+  const Graph g = ParseGraph(
+      "name: g\nvars:\n  ROBOT: ${OCC_SHARE}/config/robot.yaml\n"
+      "nodes:\n  - {name: a, command: x --robot ${ROBOT} --config ${REPO}/config/a.yaml}\n",
+      "g.yaml");
+  EXPECT_EQ(Expand(g.nodes.at(0).command, "/r", "/usr/share/occ", "/b"),
+            (std::vector<std::string>{"x", "--robot", "/usr/share/occ/config/robot.yaml",
+                                      "--config", "/usr/share/occ/config/a.yaml"}));
+}
+
 TEST(Graph, VariablesSelectModesAndDisableNodes) {
   const std::string yaml =
       "name: g\nvars: {FF: 'true', MODE: exact}\nnodes:\n"
