@@ -24,9 +24,10 @@ find_package(lcm 1.5.3 EXACT CONFIG REQUIRED)
 include(${LCM_USE_FILE})
 set(OCC_LCM_LIBDIR "${OCC_LCM_PREFIX}/lib")
 
-# Every binary resolves liblcm.so.1 to the venv's copy, in the build tree and installed.
+# Every binary resolves liblcm.so.1 to the venv's copy in the build tree, and to the copy
+# installed next to it (P/lib, cmake/install.cmake) once installed: no path into the checkout.
 set(CMAKE_BUILD_RPATH "${OCC_LCM_LIBDIR}")
-set(CMAKE_INSTALL_RPATH "${OCC_LCM_LIBDIR};${CMAKE_INSTALL_PREFIX}/lib")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 set(CMAKE_BUILD_RPATH_USE_ORIGIN OFF)
 # DT_RPATH (not RUNPATH) so that LD_LIBRARY_PATH cannot swap in another liblcm.
 add_link_options(-Wl,--disable-new-dtags)
@@ -38,12 +39,20 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # JSON files: run.json, measures, bench.json
 find_package(Threads REQUIRED)
 
+# The message types' jar for lcm-spy, where a JDK is there (not one of the set-up packages).
+find_package(Java 11 COMPONENTS Development)
+if(Java_FOUND)
+  include(UseJava)
+  set(OCC_HAVE_JAVA ON)
+endif()
+
 include(cmake/occ.cmake)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(src)
 add_subdirectory(sim)
 add_subdirectory(calib)
+include(cmake/install.cmake)
 if(OCC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

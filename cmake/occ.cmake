@@ -15,19 +15,23 @@ endfunction()
 function(occ_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   occ_target_defaults(${name})
 endfunction()
 
-# occ_executable(NAME SOURCES... [DEPS ...]) : a binary, placed in build/bin.
+# occ_executable(NAME SOURCES... [DEPS ...] [NO_INSTALL]) : a binary, placed in build/bin and
+# installed to <prefix>/bin (cmake/install.cmake); NO_INSTALL for test helpers, benchmarks
+# and tools that only make sense in the checkout.
 function(occ_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   occ_target_defaults(${name})
-  install(TARGETS ${name} RUNTIME DESTINATION bin)
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION bin)
+  endif()
 endfunction()
 
 # occ_test(NAME SOURCES... [DEPS ...] [LABELS ...]) : a GoogleTest binary, one ctest

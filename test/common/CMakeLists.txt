@@ -4,7 +4,7 @@ occ_test(common_tick_join_test SOURCES tick_join_test.cc DEPS occ_common)
 occ_test(common_tick_clock_test SOURCES tick_clock_test.cc DEPS occ_common)
 occ_test(common_share_test SOURCES share_test.cc DEPS occ_common)
 
-occ_executable(occ_lcm_exchange SOURCES lcm_exchange_tool.cc DEPS occ_common)
+occ_executable(occ_lcm_exchange NO_INSTALL SOURCES lcm_exchange_tool.cc DEPS occ_common)
 
 # Two processes exchange a typed message over udpm inside a private network namespace.
 add_test(NAME lcm_udpm_two_processes_in_netns

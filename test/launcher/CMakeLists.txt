@@ -1,5 +1,5 @@
 occ_test(launcher_graph_test SOURCES graph_test.cc DEPS occ_launcher)
-occ_executable(occ_test_node SOURCES test_node.cc DEPS occ_common CLI11::CLI11)
+occ_executable(occ_test_node NO_INSTALL SOURCES test_node.cc DEPS occ_common CLI11::CLI11)
 
 # Process supervision: ordered start, respawn, stop policies, SIGKILL, isolation refusal.
 add_test(NAME launcher_supervision

@@ -1,6 +1,6 @@
 # Real SocketCAN tests: Debian's kernel in QEMU with vcan (docs/DESIGN.md §5). The kernel
 # package is downloaded at test time into the build tree's qemu-cache (never installed).
-occ_executable(occ_can_vm_probe SOURCES vm_probe.cc vm_cascade.cc
+occ_executable(occ_can_vm_probe NO_INSTALL SOURCES vm_probe.cc vm_cascade.cc
   DEPS occ_common occ_drivetrain_lib occ_teleop_lib CLI11::CLI11)
 # The cascade stage's bound comes from the first-order plant's time constant (plant.h).
 target_include_directories(occ_can_vm_probe PRIVATE ${PROJECT_SOURCE_DIR}/sim)

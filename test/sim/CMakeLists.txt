@@ -12,7 +12,7 @@ set_tests_properties(sim_binary_smoke PROPERTIES LABELS integration TIMEOUT 60)
 
 # The uncontrolled reference run as two processes in lockstep over udpm, in a private
 # network namespace.
-occ_executable(occ_sim_equal_drive SOURCES uncontrolled_drive_tool.cc
+occ_executable(occ_sim_equal_drive NO_INSTALL SOURCES uncontrolled_drive_tool.cc
                DEPS occ_sim_physics occ_common CLI11::CLI11)
 add_test(NAME sim_uncontrolled_reference_lockstep_in_netns
          COMMAND ${OCC_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/uncontrolled_lockstep.sh
