@@ -43,7 +43,7 @@ TEST(Graph, ExpandsRunDirRepoAndBuild) {
 TEST(Graph, OccShareIsAnotherNameForRepoAtSpawnTime) {
   const Graph g = ParseGraph(
       "name: g\nvars:\n  ROBOT: ${OCC_SHARE}/config/robot.yaml\n"
-      "nodes:\n  - {name: a, command: x --robot ${ROBOT} --config ${REPO}/config/a.yaml}\n",
+      "nodes:\n  - name: a\n    command: x --robot ${ROBOT} --config ${REPO}/config/a.yaml\n",
       "g.yaml");
   EXPECT_EQ(Expand(g.nodes.at(0).command, "/r", "/usr/share/occ", "/b"),
             (std::vector<std::string>{"x", "--robot", "/usr/share/occ/config/robot.yaml",
