@@ -38,3 +38,10 @@ add_test(NAME damaged_log_stops_report_and_replay
                  ${CMAKE_CURRENT_SOURCE_DIR}/damaged_log_test.py ${PROJECT_BINARY_DIR})
 set_tests_properties(damaged_log_stops_report_and_replay PROPERTIES LABELS integration
                      TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# cmake --install into a temporary prefix; the install runs on its own (checkout, build tree
+# and venv hidden): occ_calibrate --help, the simulator graph, find_package(occ CONFIG).
+add_test(NAME install_runs_without_the_checkout
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_runs_without_the_checkout PROPERTIES LABELS integration
+                     TIMEOUT 180 RUN_SERIAL TRUE)
