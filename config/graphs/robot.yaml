@@ -9,8 +9,10 @@ vars:
   # local:NAME instead (the graph tests, a bench without a CAN adapter).
   CAN_INTERFACE: can0
   # Keeps an engaged e-stop (./occ estop, the gamepad's, the keyboard's) across restarts of
-  # the bridge and of the graph, until its holder releases it.
-  ESTOP_LATCH: ${REPO}/out/estop.latch
+  # the bridge and of the graph, until its holder releases it: beside the run folders
+  # (out/runs/estop.latch; with the systemd units /var/lib/occ/robot/estop.latch), so the
+  # next run finds it, from a checkout or an install.
+  ESTOP_LATCH: ${RUN_DIR}/../estop.latch
 nodes:
   - name: motor_bridge
     command: occ_motor_bridge --config ${REPO}/config/motor_bridge.yaml --robot ${REPO}/config/robot.yaml --interface ${CAN_INTERFACE} --estop-latch ${ESTOP_LATCH}

@@ -58,10 +58,12 @@ std::string RecorderUnit(const Graph& g, const SystemdOptions& o) {
 std::vector<std::string> EmitSystemdUnits(const Graph& graph, const SystemdOptions& o) {
   std::vector<std::string> written;
   std::string previous;
+  // ${RUN_DIR} is StateDirectory's run/, so that ${RUN_DIR}/.. (the e-stop latch) is the
+  // unit's own writable state folder.
   for (const auto& n : graph.nodes) {
     if (!o.host.empty() && n.host != o.host) continue;
     std::vector<std::string> argv =
-        Expand(n.command, "/var/lib/occ/" + graph.name, o.repo_dir, o.bin_dir + "/..");
+        Expand(n.command, "/var/lib/occ/" + graph.name + "/run", o.repo_dir, o.bin_dir + "/..");
     if (argv[0].find('/') == std::string::npos) argv[0] = o.bin_dir + "/" + argv[0];
     std::string exec;
     for (const auto& a : argv) exec += (exec.empty() ? "" : " ") + Quote(a);
@@ -78,7 +80,7 @@ std::vector<std::string> EmitSystemdUnits(const Graph& graph, const SystemdOptio
       << "Type=simple\n"
       << "User=" << o.user << "\n"
       << "WorkingDirectory=" << o.repo_dir << "\n"
-      << "StateDirectory=occ/" << graph.name << "\n"
+      << "StateDirectory=occ/" << graph.name << " occ/" << graph.name << "/run\n"
       << "Environment=LCM_DEFAULT_URL=" << Quote(graph.lcm_url) << "\n"
       << "ExecStart=" << exec << "\n"
       << "Restart=" << (n.restart == Restart::kNever ? "no" : "on-failure") << "\n"
