@@ -33,78 +33,84 @@ bool RefusedOnSharedNetwork(const std::string& url, bool allow_shared) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"OCC physics simulator: publishes OCC_MOTOR_STATE like the motor bridge"};
+struct Flags {
   std::string track_file, robot_file = occ::ResolveShared("config/robot.yaml"), mode = "realtime",
                           lcm_url;
-  double rate_hz = 500.0, duration_s = 0.0, substep_s = 0.0005;
+  double rate_hz = 500.0, duration_s = 0.0, substep_s = 0.0005, watchdog_ms = 20.0;
   uint64_t seed = 1;
-  bool announce = true;
+  bool announce = true, check = false, allow_shared = false;
   int timeout_ms = 1000;
-  app.add_option("--track", track_file, "track file (sim/tracks/*.yaml)")
+};
+
+void AddFlags(CLI::App& app, Flags& f) {
+  app.add_option("--track", f.track_file, "track file (sim/tracks/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--robot", robot_file, "robot file")->check(CLI::ExistingFile);
-  app.add_option("--mode", mode, "realtime (wall clock) or lockstep (advance on each command)")
+  app.add_option("--robot", f.robot_file, "robot file")->check(CLI::ExistingFile);
+  app.add_option("--mode", f.mode, "realtime (wall clock) or lockstep (advance on each command)")
       ->check(CLI::IsMember({"realtime", "lockstep"}));
-  app.add_option("--rate-hz", rate_hz, "motor-state tick rate (default 500, the CAN default)")
+  app.add_option("--rate-hz", f.rate_hz, "motor-state tick rate (default 500, the CAN default)")
       ->check(CLI::Range(10.0, 10000.0));
-  app.add_option("--seed", seed, "seed of the per-motor spread and the sensor noise");
+  app.add_option("--seed", f.seed, "seed of the per-motor spread and the sensor noise");
   app.add_option(
-         "--duration-s", duration_s,
+         "--duration-s", f.duration_s,
          "simulated seconds to run (default 0: until the rear wheel passes the track's end)")
       ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback ttl=0)");
-  app.add_option("--announce-obstacles", announce,
+  app.add_option("--lcm-url", f.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or loopback ttl=0)");
+  app.add_option("--announce-obstacles", f.announce,
                  "publish the track's obstacle announcements on OCC_OBSTACLE (true/false)");
-  app.add_option("--lockstep-timeout-ms", timeout_ms,
+  app.add_option("--lockstep-timeout-ms", f.timeout_ms,
                  "lockstep: wait this long for a command, then keep the last one (counted)")
       ->check(CLI::Range(1, 600000));
-  double watchdog_ms = 20.0;
-  app.add_option("--watchdog-ms", watchdog_ms,
+  app.add_option("--watchdog-ms", f.watchdog_ms,
                  "realtime: a command older than this sets the drives' targets to 0, as the "
                  "motor bridge's watchdog (config/motor_bridge.yaml watchdog_ms)")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--substep-s", substep_s, "maximum integration substep")
+  app.add_option("--substep-s", f.substep_s, "maximum integration substep")
       ->check(CLI::Range(1e-6, 0.01));
-  bool check = false, allow_shared = false;
-  occ::AddCheckFlag(app, &check);
-  app.add_flag("--allow-shared-network", allow_shared,
+  occ::AddCheckFlag(app, &f.check);
+  app.add_flag("--allow-shared-network", f.allow_shared,
                "\033[31mrun on a shared network (its motor states could reach a real robot's "
                "stack!); also set by occ_launch --allow-shared-network "
                "(OCC_ALLOW_SHARED_NETWORK=1)\033[0m");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"OCC physics simulator: publishes OCC_MOTOR_STATE like the motor bridge"};
+  Flags f;
+  AddFlags(app, f);
   CLI11_PARSE(app, argc, argv);
-  if (!check && RefusedOnSharedNetwork(occ::ResolveLcmUrl(lcm_url), allow_shared)) return 2;
+  if (!f.check && RefusedOnSharedNetwork(occ::ResolveLcmUrl(f.lcm_url), f.allow_shared)) return 2;
   try {
-    const occ::RobotConfig robot = occ::LoadRobotConfig(robot_file);
-    const occ::sim::Track track = occ::sim::LoadTrack(track_file);
+    const occ::RobotConfig robot = occ::LoadRobotConfig(f.robot_file);
+    const occ::sim::Track track = occ::sim::LoadTrack(f.track_file);
     occ::sim::SimOptions so;
-    so.tick_s = 1.0 / rate_hz;
-    so.max_substep_s = substep_s;
-    so.seed = seed;
+    so.tick_s = 1.0 / f.rate_hz;
+    so.max_substep_s = f.substep_s;
+    so.seed = f.seed;
     occ::sim::Simulator sim(robot, track, so);
-    if (check) {
+    if (f.check) {
       occ::ReportCheckPassed("occ_sim");
       return 0;
     }
-    lcm::LCM lcm(occ::ResolveLcmUrl(lcm_url));
+    lcm::LCM lcm(occ::ResolveLcmUrl(f.lcm_url));
     if (!lcm.good()) {
-      spdlog::error("occ_sim: cannot open LCM at {}", occ::ResolveLcmUrl(lcm_url));
+      spdlog::error("occ_sim: cannot open LCM at {}", occ::ResolveLcmUrl(f.lcm_url));
       return 1;
     }
     occ::sim::SimNodeOptions no;
-    no.mode = mode == "lockstep" ? occ::sim::Mode::kLockstep : occ::sim::Mode::kRealtime;
-    no.duration_s = duration_s;
-    no.announce_obstacles = announce;
-    no.lockstep_timeout = std::chrono::milliseconds(timeout_ms);
-    no.watchdog_s = watchdog_ms * 1e-3;
-    no.track_name = std::filesystem::path(track_file).filename().string();
+    no.mode = f.mode == "lockstep" ? occ::sim::Mode::kLockstep : occ::sim::Mode::kRealtime;
+    no.duration_s = f.duration_s;
+    no.announce_obstacles = f.announce;
+    no.lockstep_timeout = std::chrono::milliseconds(f.timeout_ms);
+    no.watchdog_s = f.watchdog_ms * 1e-3;
+    no.track_name = std::filesystem::path(f.track_file).filename().string();
     occ::sim::SimNode node(&lcm, &sim, no);
-    spdlog::info("occ_sim: {} on {} at {} Hz ({}), seed {}", robot_file, track_file, rate_hz, mode,
-                 seed);
+    spdlog::info("occ_sim: {} on {} at {} Hz ({}), f.seed {}", f.robot_file, f.track_file,
+                 f.rate_hz, f.mode, f.seed);
     const int rc = node.Run(occ::InstallStopSignals());
     const occ::sim::Truth t = sim.truth();
     spdlog::info(
