@@ -24,6 +24,7 @@
 #include "common/motor_status.h"
 #include "common/node.h"
 #include "common/robot_config.h"
+#include "common/share.h"
 #include "occ/motor_cmd_t.hpp"
 #include "occ/motor_state_t.hpp"
 
@@ -34,7 +35,7 @@ constexpr const char* kWheel[4] = {"FL (front left)", "FR (front right)", "RR (r
 
 struct Flags {
   bool sign_check = false;
-  std::string robot = "config/robot.yaml";
+  std::string robot = occ::ResolveShared("config/robot.yaml");
   std::string lcm_url;
   std::string answers;  // scripted operator answers, one y/n per wheel (tests)
   double speed_m_s = 0.01;
