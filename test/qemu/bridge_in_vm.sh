@@ -45,14 +45,21 @@ fi
 final=77
 for plant in $plants; do
 rc=77
+# A TCG stall of the VM longer than the drives' consumer heartbeat (30 ms; up to 0.7 s on a
+# 2-core host) faults every drive, and the bridge resets each fault: over the scenario's
+# stages that exceeds the 3 resets a minute of config/motor_bridge.yaml, which would leave
+# drives faulted and end the scenario early. The scenario's bridge gets the largest budget, 60;
+# the limit itself is tested in motor_bridge_test (FaultResetsAreLimitedPerMinute...).
+sed 's/^fault_resets_per_minute: .*/fault_resets_per_minute: 60/' config/motor_bridge.yaml \
+  >/tmp/motor_bridge.yaml
 for rate in $rates; do
   echo "=== CAN cycle $rate Hz, plant $plant ==="
   rm -f /tmp/emu.ctl && mkfifo /tmp/emu.ctl
   rt 40 "$bin/occ_can_emulator" --interface vcan0 --control /tmp/emu.ctl --plant "$plant" --lock-memory \
     >/tmp/emu.log 2>&1 &
   emu=$!
-  rt 50 "$bin/occ_motor_bridge" --interface vcan0 --virtual-bus --rate-hz "$rate" --lock-memory \
-    >/tmp/bridge.log 2>&1 &
+  rt 50 "$bin/occ_motor_bridge" --config /tmp/motor_bridge.yaml --interface vcan0 --virtual-bus \
+    --rate-hz "$rate" --lock-memory >/tmp/bridge.log 2>&1 &
   bridge=$!
   # The probe's report goes to a file: the VM's serial console is slow enough under TCG
   # to stall whoever writes to it.
@@ -64,6 +71,8 @@ for rate in $rates; do
   wait 2>/dev/null
   echo "--- bridge log (head) ---"
   head -n 30 /tmp/bridge.log
+  echo "--- bridge log (tail, without statusword lines) ---"
+  grep -v 'statusword' /tmp/bridge.log | tail -n 25
   echo "--- emulator: $(grep -c EVENT /tmp/emu.log) events; other lines:"
   grep -v '^EVENT' /tmp/emu.log | head -n 10
   [ "$rc" -eq 77 ] || break
