@@ -46,15 +46,7 @@ void SimNode::OnCommand(const occ::motor_cmd_t& msg) {
 }
 
 void SimNode::OnEstop(const occ::estop_t& m) {
-  const bool was = estop_.engaged();
-  if (!estop_.On(m.source, m.engaged)) {
-    spdlog::warn("sim: e-stop release from '{}' refused: held by '{}'", m.source, estop_.holders());
-    return;
-  }
-  if (estop_.engaged() != was || m.engaged) {
-    spdlog::warn("sim: e-stop {} by '{}' ({}): held by '{}'", m.engaged ? "ENGAGED" : "released",
-                 m.source, m.reason, estop_.holders());
-  }
+  ApplyEstop(estop_, m.source, m.engaged, m.reason, "sim");
   const std::string mode = options_.mode == Mode::kLockstep ? "lockstep" : "realtime";
   counters_.state = estop_.engaged() ? "E-STOP by " + estop_.holders() : mode;
 }

@@ -1,5 +1,7 @@
 #include "common/estop.h"
 
+#include <spdlog/spdlog.h>
+
 namespace occ {
 
 bool Estop::On(const std::string& source, bool engaged) {
@@ -22,6 +24,21 @@ std::string Estop::holders() const {
   std::string out;
   for (const std::string& h : holders_) out += (out.empty() ? "" : ",") + h;
   return out;
+}
+
+bool ApplyEstop(Estop& estop, const std::string& source, bool engaged, const std::string& reason,
+                const std::string& node) {
+  const std::string before = estop.holders();
+  if (!estop.On(source, engaged)) {
+    spdlog::warn("{}: e-stop release from '{}' refused: held by '{}'", node, source, before);
+    return false;
+  }
+  const bool changed = estop.holders() != before;
+  if (changed || engaged) {
+    spdlog::warn("{}: e-stop {} by '{}' ({}): held by '{}'", node, engaged ? "ENGAGED" : "released",
+                 source, reason, estop.holders());
+  }
+  return changed;
 }
 
 }  // namespace occ

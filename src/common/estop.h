@@ -28,4 +28,10 @@ class Estop {
   int64_t refused_ = 0;
 };
 
+// An operator's estop_t applied to `estop` and logged, the same in every node that owns
+// drives (`node`: its name for the log). Returns true if the set of holders changed: only
+// then has a latch file something new to keep.
+bool ApplyEstop(Estop& estop, const std::string& source, bool engaged, const std::string& reason,
+                const std::string& node);
+
 }  // namespace occ

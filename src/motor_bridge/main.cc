@@ -139,20 +139,12 @@ void LoadLatch(const std::string& path, MotorBridge* bridge) {
 
 // An operator's estop_t: applied, written to the latch file (if any), logged.
 void HandleEstop(const occ::estop_t& m, const std::string& latch, MotorBridge* bridge) {
-  const bool was = bridge->estop_engaged();
-  if (!bridge->OnEstop(m.source, m.engaged)) {
-    spdlog::warn("e-stop release from '{}' refused: held by '{}'", m.source,
-                 bridge->estop().holders());
-    return;
-  }
-  try {
-    if (!latch.empty()) SaveEstopLatch(latch, bridge->estop().holder_list());
+  if (!ApplyEstop(bridge->estop(), m.source, m.engaged, m.reason, "motor_bridge")) return;
+  if (latch.empty()) return;
+  try {  // written only when the holders change: a repeated engage writes nothing
+    SaveEstopLatch(latch, bridge->estop().holder_list());
   } catch (const std::exception& e) {  // the e-stop still holds, in memory
     spdlog::error("{}", e.what());
-  }
-  if (bridge->estop_engaged() != was || m.engaged) {
-    spdlog::warn("e-stop {} by '{}' ({}): held by '{}'", m.engaged ? "ENGAGED" : "released",
-                 m.source, m.reason, bridge->estop().holders());
   }
 }
 

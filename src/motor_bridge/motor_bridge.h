@@ -96,6 +96,7 @@ class MotorBridge {
   bool OnEstop(const std::string& source, bool engaged) { return estop_.On(source, engaged); }
   bool estop_engaged() const { return estop_.engaged(); }
   const Estop& estop() const { return estop_; }
+  Estop& estop() { return estop_; }
   // Orderly stop: quick stop to every running drive.
   void Shutdown();
 
